@@ -126,7 +126,7 @@ class Layout:
         """Pack a payload. Every non-reserved field is required; each value is range-checked.
 
         Raises ``ValueError`` naming the message and the field on a missing, unknown,
-        mistyped or out-of-range value.
+        mistyped (a bool is refused for every field) or out-of-range value.
         """
         given = dict(values or {})
         given.update(kw)
@@ -146,8 +146,9 @@ class Layout:
                     raise ValueError(f"{self.name}.{name}: expected {count} values, got {v!r}")
                 for i, item in enumerate(v):
                     flat.append(self._checked(f, item, f"{name}[{i}]"))
-            elif is_float or not isinstance(v, int) or not (lo <= v <= hi or v in special):
-                flat.append(self._checked(f, v, name))      # floats, and the errors' messages
+            elif is_float or type(v) is not int or not (lo <= v <= hi or v in special):
+                # floats, bools and other int subclasses, and the errors' messages
+                flat.append(self._checked(f, v, name))
             else:
                 flat.append(int(v))                          # _checked's integer case, inline
         return self._struct.pack(*flat)
@@ -160,6 +161,8 @@ class Layout:
             if f.type == "R4" and math.isfinite(v) and abs(v) > 3.4028234663852886e38:
                 raise ValueError(f"{self.name}.{label} = {v!r} does not fit a 32-bit float")
             return v
+        if isinstance(v, bool):        # an int to Python, but True is not a field value
+            raise ValueError(f"{self.name}.{label}: expected an integer, got {v!r} (a bool; send 1 or 0)")
         if not isinstance(v, int):
             raise ValueError(f"{self.name}.{label}: expected an integer, got {v!r}")
         lo, hi = f.valid_range()

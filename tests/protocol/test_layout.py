@@ -38,6 +38,10 @@ def test_round_trip_fills_reserved_fields_with_zero():
     (dict(angle=3600), "DEMO.angle = 3600 is outside 0..3599 or 0xFFFF"),
     (dict(delta=1001), "DEMO.delta = 1001 is outside -1000..1000"),
     (dict(count=1.5), "DEMO.count: expected an integer, got 1.5"),
+    # A bool is an int to Python but not a value of a U1 field: a caller's True is refused.
+    (dict(count=True), "DEMO.count: expected an integer, got True (a bool; send 1 or 0)"),
+    (dict(angle=False), "DEMO.angle: expected an integer, got False (a bool; send 1 or 0)"),
+    (dict(speed=True), "DEMO.speed: expected a number, got True"),
     (dict(speed="fast"), "DEMO.speed: expected a number, got 'fast'"),
     (dict(vec=(1.0, 2.0)), "DEMO.vec: expected 3 values"),
     (dict(bogus=1), "DEMO: unknown field 'bogus'"),
