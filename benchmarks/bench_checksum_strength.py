@@ -19,6 +19,10 @@ Error models:
    (k >= 5 left out: at BER 1e-3 the k = 5 term is about 6 % of the k = 4 term, and falls
    tenfold with every tenfold lower BER).
 
+4. Cost per frame: the CRC-32 the plant link and the log use (crcmod's "crc-32") and this
+   package's Fletcher-8, timed on a STEP-sized (32 checked bytes) and a TRUTH-sized (249) frame,
+   best of 5 repeats, with the ratio between them (same process, so load shifts both alike).
+
 Run: ``.venv/bin/python benchmarks/bench_checksum_strength.py [--trials N] [--seed S]``
 (defaults: 1,000,000 trials per BER, 200,000 per burst length and per k; about a minute).
 """
@@ -28,6 +32,7 @@ import argparse
 import math
 import sys
 import time
+import timeit
 
 import crcmod
 import crcmod.predefined
@@ -153,6 +158,20 @@ def fmt_rate(count: int, trials: int) -> str:
     return f"{count / trials:.2e}"
 
 
+def print_cost_per_frame(repeats: int = 5, number: int = 20_000) -> None:
+    """Section 4: microseconds per frame, best of `repeats` (the least disturbed by other jobs)."""
+    from protocol.plantlink import crc32      # the function the plant link and the log call
+    ext = "C extension" if "crcmod._crcfunext" in sys.modules else "pure Python (no C extension)"
+    print(f"\n4. Cost per frame, best of {repeats} x {number:,} calls (crcmod {ext})")
+    print(f"{'checked bytes':>13} {'CRC-32 [us]':>12} {'Fletcher-8 [us]':>16} {'Fletcher/CRC':>13}")
+    rng = np.random.default_rng(0)
+    for nbytes in (32, 249):                 # a STEP frame's 4 + 28, a TRUTH frame's 4 + 245
+        data = rng.integers(0, 256, nbytes, dtype=np.uint8).tobytes()
+        t_crc, t_fl = (min(timeit.repeat(lambda f=f: f(data), number=number, repeat=repeats)) / number
+                       for f in (crc32, fletcher8))
+        print(f"{nbytes:13d} {t_crc * 1e6:12.2f} {t_fl * 1e6:16.2f} {t_fl / t_crc:13.1f}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--trials", type=int, default=1_000_000, help="trials per BER (default 1e6)")
@@ -226,6 +245,8 @@ def main(argv=None) -> int:
             mid = (lo + hi) / 2
             lo, hi = (mid, hi) if per_hour(cname, 10 ** mid) < ACCEPTABLE_PER_HOUR else (lo, mid)
         return 10 ** lo
+
+    print_cost_per_frame()
 
     print(f"\n(wall time {time.perf_counter() - t0:.0f} s; CPU shared with other jobs, so only "
           "the counts matter, not the time)")

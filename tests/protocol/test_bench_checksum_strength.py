@@ -25,6 +25,12 @@ def test_the_benchmark_measures_every_burst_length_from_2_to_16_and_17_and_24_on
     assert r.returncode == 0, r.stderr
     rows = burst_rows(r.stdout)
     assert rows == [(p, b) for p in ("IMU", "MOTORS") for b in CLAIMED_BURSTS]
+    # section 4, the cost figures protocol.md section 9 quotes: one row per frame size, each a
+    # positive time for both codes (the times themselves are the machine's, not checked)
+    cost = r.stdout.split("\n4. Cost per frame", 1)[1].split("\n\n", 1)[0]
+    rows_cost = re.findall(r"^\s+(\d+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)$", cost, flags=re.M)
+    assert [int(row[0]) for row in rows_cost] == [32, 249]
+    assert all(float(x) > 0 for row in rows_cost for x in row[1:3])
 
 
 def test_protocol_md_section_10_shows_the_burst_row_of_every_length_it_claims():
