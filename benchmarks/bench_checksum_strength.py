@@ -12,11 +12,16 @@ is the STOP byte, so these are the checksum's own figures (the stop byte only ad
 
 Error models:
 1. independent bit errors at a bit-error rate (BER), Monte Carlo;
-2. bursts of b bits (first and last flipped, the ones between random) at a uniform position;
+2. bursts of b bits (first and last flipped, the ones between random) at a uniform position,
+   for every b from 2 to 16 and for 17 and 24;
 3. errors of exactly k bits (k = 2, 3, 4) at uniform positions, Monte Carlo, which give the
    undetected rate at any BER: P_ud(BER) ~= sum_k C(n, k) BER^k (1 - BER)^(n - k) u_k
    (k >= 5 left out: at BER 1e-3 the k = 5 term is about 6 % of the k = 4 term, and falls
    tenfold with every tenfold lower BER).
+
+4. Cost per frame: the CRC-32 the plant link and the log use (crcmod's "crc-32") and this
+   package's Fletcher-8, timed on a STEP-sized (32 checked bytes) and a TRUTH-sized (249) frame,
+   best of 5 repeats, with the ratio between them (same process, so load shifts both alike).
 
 Run: ``.venv/bin/python benchmarks/bench_checksum_strength.py [--trials N] [--seed S]``
 (defaults: 1,000,000 trials per BER, 200,000 per burst length and per k; about a minute).
@@ -27,6 +32,7 @@ import argparse
 import math
 import sys
 import time
+import timeit
 
 import crcmod
 import crcmod.predefined
@@ -88,6 +94,8 @@ PACKETS = {"IMU": link.IMU, "MOTORS": link.MOTORS}
 RATE_HZ = {"IMU": 50, "MOTORS": 10}      # architecture.md: IMU every T1 tick, MOTORS repeated at 10 Hz
 #: The verdict's criterion: fewer than one corrupt packet accepted per 100 flight hours.
 ACCEPTABLE_PER_HOUR = 0.01
+#: Every burst length the issue asks for (2 .. 16 bits), and two longer than a CRC-16 covers.
+BURST_LENGTHS = tuple(range(2, 17)) + (17, 24)
 
 
 def random_packets(ptype, rows: int, rng: np.random.Generator) -> np.ndarray:
@@ -150,6 +158,20 @@ def fmt_rate(count: int, trials: int) -> str:
     return f"{count / trials:.2e}"
 
 
+def print_cost_per_frame(repeats: int = 5, number: int = 20_000) -> None:
+    """Section 4: microseconds per frame, best of `repeats` (the least disturbed by other jobs)."""
+    from protocol.plantlink import crc32      # the function the plant link and the log call
+    ext = "C extension" if "crcmod._crcfunext" in sys.modules else "pure Python (no C extension)"
+    print(f"\n4. Cost per frame, best of {repeats} x {number:,} calls (crcmod {ext})")
+    print(f"{'checked bytes':>13} {'CRC-32 [us]':>12} {'Fletcher-8 [us]':>16} {'Fletcher/CRC':>13}")
+    rng = np.random.default_rng(0)
+    for nbytes in (32, 249):                 # a STEP frame's 4 + 28, a TRUTH frame's 4 + 245
+        data = rng.integers(0, 256, nbytes, dtype=np.uint8).tobytes()
+        t_crc, t_fl = (min(timeit.repeat(lambda f=f: f(data), number=number, repeat=repeats)) / number
+                       for f in (crc32, fletcher8))
+        print(f"{nbytes:13d} {t_crc * 1e6:12.2f} {t_fl * 1e6:16.2f} {t_fl / t_crc:13.1f}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--trials", type=int, default=1_000_000, help="trials per BER (default 1e6)")
@@ -182,7 +204,7 @@ def main(argv=None) -> int:
     print(f"\n2. Bursts of b bits (first and last flipped), {args.burst_trials:,} trials per cell")
     print(f"{'packet':8} {'b':>3}" + "".join(f" {n:>20}" for n in codes))
     for pname, ptype in PACKETS.items():
-        for b in (2, 3, 4, 5, 6, 8, 9, 10, 12, 16, 17, 24):
+        for b in BURST_LENGTHS:
             cells = [fmt_rate(run(c, ptype, args.burst_trials,
                                   lambda r, n, g, b=b: burst_masks(r, n, b, g), rng), args.burst_trials)
                      for c in codes.values()]
@@ -223,6 +245,8 @@ def main(argv=None) -> int:
             mid = (lo + hi) / 2
             lo, hi = (mid, hi) if per_hour(cname, 10 ** mid) < ACCEPTABLE_PER_HOUR else (lo, mid)
         return 10 ** lo
+
+    print_cost_per_frame()
 
     print(f"\n(wall time {time.perf_counter() - t0:.0f} s; CPU shared with other jobs, so only "
           "the counts matter, not the time)")

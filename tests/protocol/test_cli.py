@@ -77,3 +77,46 @@ def test_camera_and_plant_kinds():
     assert t["name"] == "TRACK" and stats["stats"]["frames"] == 1
     (h, stats) = cli.decode_stream("plant", io.BytesIO(plantlink.encode_hello(1, 7)))
     assert h["fields"] == {"version": 1, "scenario_crc32": 7}
+
+
+def test_log_decode_stats_name_the_gaps_where_mid_file_damage_was(tmp_path):
+    buf = io.BytesIO()
+    w = log.LogWriter(buf)
+    for t in (10, 20, 30):
+        w.note(t, f"note {t}")
+    good = bytearray(buf.getvalue())
+    _, second, _ = log.read_log(bytes(good))[0]
+    good[second.offset + 14] ^= 0xFF              # a byte inside the second record's data
+    path = tmp_path / "flight.log"
+    path.write_bytes(bytes(good) + b"\xe7\x4c\x05")   # and a record cut off at the end
+    r = run_cli("decode", "log", str(path))
+    assert r.returncode == 0, r.stderr
+    out = lines(r.stdout)
+    assert [o["text"] for o in out[:-1]] == ["note 10", "note 30"]
+    stats = out[-1]["stats"]
+    assert stats["gaps"] == [[second.offset, second.size], [len(good), 3]]
+    assert stats["tail_bytes"] == 3
+
+
+def test_direction_is_refused_for_every_kind_but_link():
+    for kind in ("ubx", "camera", "log", "plant"):
+        r = run_cli("decode", kind, "-", "--direction", "up")
+        assert r.returncode == 2 and r.stdout == b"", kind
+        assert b"--direction" in r.stderr and b"link" in r.stderr, (kind, r.stderr)
+    try:
+        list(cli.decode_stream("camera", io.BytesIO(b""), direction="down"))
+    except ValueError as exc:
+        assert "direction" in str(exc) and "camera" in str(exc)
+    else:
+        raise AssertionError("decode_stream accepted a direction for camera")
+
+
+def test_direction_selects_the_link_packets_accepted():
+    capture = link.encode("IMU", IMU) + link.encode("MOTORS", motor1_permille=1, motor2_permille=2,
+                                                    seq=3)
+    names = {}
+    for direction in ("down", "up", "both"):
+        r = run_cli("decode", "link", "-", "--direction", direction, stdin=capture)
+        assert r.returncode == 0, r.stderr
+        names[direction] = [o.get("name") for o in lines(r.stdout)[:-1]]
+    assert names == {"down": ["IMU"], "up": ["MOTORS"], "both": ["IMU", "MOTORS"]}

@@ -13,10 +13,12 @@ import re
 import struct
 
 import pytest
-from pyubx2 import GET, POLL, SET, UBXReader
+from pyubx2 import SET, UBXReader
 
 from protocol import camera, link, log, plantlink, ubx
 from protocol.control_record import CONTROL
+
+from .pyubx2_map import MAP, assert_same_fields, pyubx2_fields
 
 DOC = pathlib.Path(__file__).resolve().parents[2] / "docs" / "protocol.md"
 TEXT = DOC.read_text()
@@ -148,11 +150,20 @@ def test_ubx_vector(v):
     assert ubx.encode(v["name"], v["fields"]) == v["raw"]
     out = ubx.decode(v["raw"])
     assert (out.name, out.fields) == (v["name"], v["fields"])
-    # Independently: pyubx2 accepts the frame, checksum validated.
-    mode = POLL if v["name"].endswith("-POLL") else SET if v["name"].startswith("CFG") else GET
-    parsed = UBXReader.parse(v["raw"], msgmode=mode, validate=1)
-    family_name = {"CFG-MSG-RATE": "CFG-MSG"}.get(v["name"], v["name"].removesuffix("-POLL"))
-    assert parsed.identity == family_name
+    # Independently: pyubx2 accepts the frame, checksum validated, with the vector's values.
+    if v["name"] == "CFG-MSG-RATE":
+        # pyubx2 1.4 knows only the 8-byte CFG-MSG: the rate lands on DDC (section 4's note).
+        parsed = UBXReader.parse(v["raw"], msgmode=SET, validate=1, parsebitfield=0)
+        f = v["fields"]
+        assert parsed.identity == "CFG-MSG"
+        assert pyubx2_fields(parsed) == {"msgClass": f["msgClass"], "msgID": f["msgID"],
+                                         "rateDDC": f["rate"], "rateUART1": 0, "rateUART2": 0,
+                                         "rateUSB": 0, "rateSPI": 0, "reserved": 0}
+        return
+    entry = MAP[v["name"]]
+    parsed = UBXReader.parse(v["raw"], msgmode=entry.mode, validate=1, parsebitfield=0)
+    assert parsed.identity == entry.identity
+    assert_same_fields(v["name"], v["fields"], parsed)
 
 
 @pytest.mark.parametrize("v", [v for v in VECTORS if v["family"] in ("link", "camera")], ids=_ids)
@@ -205,3 +216,21 @@ def test_log_vector(v):
 
 def test_crc32_is_the_documented_one():
     assert log.crc32(b"123456789") == 0xCBF43926
+
+
+def test_a_range_stated_in_a_fields_meaning_is_its_valid_range_or_said_to_be_nominal():
+    # The valid-range column is what receivers enforce; a range in the prose that is not
+    # enforced must say so, or a reader would expect out-of-range packets to be dropped.
+    for name, rows in TABLES.items():
+        for _, fname, _, _, valid_range, meaning in rows:
+            for lo, hi in re.findall(r"(-?\d+) ?\.\. ?(-?\d+)", meaning):
+                assert f"{lo}..{hi}" == valid_range or "nominally" in meaning, (name, fname, meaning)
+
+
+def test_section_4_records_the_ubx_throughput_ratio_against_pyubx2_with_its_command():
+    section_4 = TEXT.split("\n## 4. UBX", 1)[1].split("\n## 5.", 1)[0]
+    throughput = section_4.split("### UBX parse throughput", 1)[1]
+    assert "`.venv/bin/python benchmarks/bench_ubx_parse.py" in throughput
+    ratio = re.search(r"ratio ours/pyubx2  :\s+([\d.]+) x", throughput)
+    assert ratio and float(ratio[1]) > 1, "the printed ratio line, as the benchmark prints it"
+    assert "cores shared" in throughput                  # the machine note
