@@ -20,16 +20,15 @@ Wall-clock figures vary by tens of percent with the other engineers' load: compa
 from __future__ import annotations
 
 import argparse
-import cProfile
 import io
 import os
-import pstats
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from profile_packages import profile_run        # noqa: E402
 from bench_gondola import plant_alone, thesis_load          # noqa: E402
 
 from firmware_emu.bench.bench import Bench                 # noqa: E402
@@ -37,18 +36,6 @@ from firmware_emu.bench.peers.ground_station import GroundStationPeer  # noqa: E
 from firmware_emu.bench.peers.scripted import ScriptedPeer  # noqa: E402
 from firmware_emu.bench.scenario import load_scenario      # noqa: E402
 from protocol.log import LogWriter                          # noqa: E402
-
-PACKAGES = (("firmware_emu/mcu/", "mcu"), ("firmware_emu/firmware/", "firmware"),
-            ("firmware_emu/devices/", "devices"), ("firmware_emu/bench/", "bench"),
-            ("/plant/", "plant"), ("/protocol/", "protocol"), ("/groundstation/", "groundstation"))
-
-
-def package_of(filename: str) -> str | None:
-    f = filename.replace("\\", "/")
-    for marker, name in PACKAGES:
-        if marker in f:
-            return name
-    return None
 
 
 def make_bench(scenario, peer_kind: str, log: bool):
@@ -70,27 +57,7 @@ def timed(scenario, peer_kind="groundstation", log=False):
 
 
 def profile_by_package(scenario, log=False):
-    b = make_bench(scenario, "groundstation", log)
-    prof = cProfile.Profile()
-    prof.enable()
-    b.run()
-    prof.disable()
-    b.close()
-    st = pstats.Stats(prof)
-    totals: dict[str, float] = {}
-    for func, (cc, nc, tt, ct, callers) in st.stats.items():
-        pkg = package_of(func[0])
-        if pkg is not None:
-            totals[pkg] = totals.get(pkg, 0.0) + tt
-            continue
-        edge_total = sum(c[2] for c in callers.values()) or 1.0
-        for caller, c in callers.items():
-            cp = package_of(caller[0]) or "other"
-            totals[cp] = totals.get(cp, 0.0) + tt * c[2] / edge_total
-        if not callers:
-            totals["other"] = totals.get("other", 0.0) + tt
-    top = sorted(st.stats.items(), key=lambda kv: -kv[1][2])[:15]
-    return totals, top
+    return profile_run(make_bench(scenario, "groundstation", log))
 
 
 def main(argv=None):

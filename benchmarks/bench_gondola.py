@@ -19,33 +19,20 @@ Wall-clock figures vary by tens of percent with the other engineers' load: compa
 from __future__ import annotations
 
 import argparse
-import cProfile
 import os
-import pstats
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from profile_packages import profile_run        # noqa: E402
 from thesis_load import build as build_thesis_load         # noqa: E402
 
 from firmware_emu.bench.bench import Bench               # noqa: E402
 from firmware_emu.bench.scenario import load_scenario    # noqa: E402
 from plant import Plant                                   # noqa: E402
 from plant.config import plant_from_scenario              # noqa: E402
-
-PACKAGES = (("firmware_emu/mcu/", "mcu"), ("firmware_emu/firmware/", "firmware"),
-            ("firmware_emu/devices/", "devices"), ("firmware_emu/bench/", "bench"),
-            ("/plant/", "plant"), ("/protocol/", "protocol"))
-
-
-def package_of(filename: str) -> str | None:
-    f = filename.replace("\\", "/")
-    for marker, name in PACKAGES:
-        if marker in f:
-            return name
-    return None
 
 
 def run_bench(scenario, plant="inprocess"):
@@ -79,28 +66,7 @@ def thesis_load(virtual_s):
 
 
 def profile_by_package(scenario, plant="inprocess"):
-    prof = cProfile.Profile()
-    b = Bench(scenario, plant=plant)
-    prof.enable()
-    b.run()
-    prof.disable()
-    b.close()
-    st = pstats.Stats(prof)
-    totals: dict[str, float] = {}
-    for func, (cc, nc, tt, ct, callers) in st.stats.items():
-        pkg = package_of(func[0])
-        if pkg is not None:
-            totals[pkg] = totals.get(pkg, 0.0) + tt
-            continue
-        # a builtin or library function: charge its own time to its callers' packages
-        edge_total = sum(c[2] for c in callers.values()) or 1.0
-        for caller, c in callers.items():
-            cp = package_of(caller[0]) or "other"
-            totals[cp] = totals.get(cp, 0.0) + tt * c[2] / edge_total
-        if not callers:
-            totals["other"] = totals.get("other", 0.0) + tt
-    top = sorted(st.stats.items(), key=lambda kv: -kv[1][2])[:15]
-    return totals, top
+    return profile_run(Bench(scenario, plant=plant))
 
 
 def main(argv=None):
