@@ -334,7 +334,8 @@ class WindVaneFilter:
     averages the unit vector (cos, sin) with a first-order exponential of time constant tau,
     alpha = 1 - exp(-dt / tau) for samples dt apart (so the result does not depend on the
     sample rate), and returns its direction. `resultant_length` (0..1) says how consistent the
-    recent directions were: near 0 the vane has been spinning and the direction means little.
+    recent directions were: near 0 the vane has been spinning and the direction means little (the
+    core then holds the vane heading reference: `vane_min_resultant`, groundstation/core/station.py).
     tau = 2 s by default: it removes most of the noise at the 50 Hz IMU rate and adds ~2 s of lag,
     small against the heading loop's 25 s settling design.
     """

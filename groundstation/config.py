@@ -10,6 +10,8 @@
     tether_length_m = 5.0          # picks the position controller (5.2.4) and the camera height
     camera_height_m = 5.0          # optional: a fixed LED height instead of the taut-tether model
     link_timeout_s = 1.0           # no valid packet on a port for this long -> that link is lost
+    vane_min_resultant = 0.5       # vane source: hold the last reference while the filtered
+                                   # vane's resultant length is below this (0 = always follow)
     [groundstation.calibration]    # SensorCalibration overrides (docs/groundstation.md)
     [groundstation.mixer]          # MixerParameters overrides: reverse_efficiency, dead_band_pct,
                                    # dead_band_policy = "zero" | "pass_through" | "compensate",
@@ -36,6 +38,9 @@ from groundstation.control.references import HeadingSource
 SECTION = "groundstation"
 DEFAULT_TETHER_LENGTH_M = 5.0   # the thesis's indoor facility (5.1.5, 5.2.5)
 DEFAULT_LINK_TIMEOUT_S = 1.0    # 50 missed IMU packets; twice the firmware's 500 ms motor timeout
+# R = 0.5 is a circular spread of sqrt(-2 ln R) = 68 deg (1 sigma) over the filter's last ~tau:
+# a vane that scattered or spun that much gives no wind direction worth turning the airship to
+DEFAULT_VANE_MIN_RESULTANT = 0.5
 
 
 # [groundstation.mixer] keys that name an enum member by its value
@@ -58,6 +63,7 @@ class GroundStationConfig:
     tether_length_m: float = DEFAULT_TETHER_LENGTH_M
     camera_height_m: float | None = None
     link_timeout_s: float = DEFAULT_LINK_TIMEOUT_S
+    vane_min_resultant: float = DEFAULT_VANE_MIN_RESULTANT
     calibration: SensorCalibration = field(default_factory=SensorCalibration)
     mixer: MixerParameters = field(default_factory=MixerParameters)
 
@@ -83,6 +89,10 @@ class GroundStationConfig:
         if self.camera_height_m is not None:
             _positive(f"{s}.camera_height_m", self.camera_height_m)
         _positive(f"{s}.link_timeout_s", self.link_timeout_s)
+        _finite(f"{s}.vane_min_resultant", self.vane_min_resultant)
+        if not 0.0 <= self.vane_min_resultant < 1.0:
+            raise ConfigError(f"{s}.vane_min_resultant: expected a resultant length in [0, 1) "
+                              f"(0: always follow the vane), got {self.vane_min_resultant!r}")
         if not isinstance(self.calibration, SensorCalibration):
             raise ConfigError(f"{s}.calibration: expected a SensorCalibration")
         if not isinstance(self.mixer, MixerParameters):

@@ -12,7 +12,8 @@ Heading reference: depends on the selected heading sensor (4.2.6, 5.1.4):
   wind as it changes (5.1: "The measurements of the wind vane are used to determine the
   reference flight angle"; 4.2.6: "This will allow the heading controller to ... follow the
   wind direction"). "Set Reference Point" records the vane's reading then, which stays the
-  reference only until the next vane sample.
+  reference only until the next vane sample. The core stops updating it while the vane is
+  unsteady (groundstation/core/station.py "Wind vane"), so the reference then holds.
 
 The position error is the reference point minus the position, in body axes (eq 4.5); its x
 component feeds the position controller (docs/architecture.md).
@@ -75,6 +76,11 @@ class ControlReferences:
     def update_wind_vane(self, vane_deg: float | None) -> None:
         """The latest filtered wind direction (None: no valid reading)."""
         self._vane_deg = None if vane_deg is None else _angle("vane_deg", vane_deg)
+
+    @property
+    def wind_vane_deg(self) -> float | None:
+        """The vane direction the WIND_VANE source uses (whatever the source selected now)."""
+        return self._vane_deg
 
     def heading_reference_deg(self) -> float | None:
         """The heading the controller should hold now, or None if there is none yet."""

@@ -67,6 +67,7 @@ class Snapshot:
     gps: GpsReading | None
     camera: CameraReading | None
     wind_from_filtered_deg: float | None
+    wind_vane_steady: bool      # resultant length >= vane_min_resultant (else the vane ref holds)
     radio_counters: PortCounters
     camera_counters: PortCounters
     sent: dict[str, int]

@@ -28,6 +28,11 @@ controllers are reset and stop commanding, a manual command falls to STOP, MOTOR
 holds if only the downlink died). The next valid packet restores the link; controllers that are
 on resume from their reset state at their next sample. The camera port has its own monitor:
 the position controller waits (zero output, reset) without a fresh valid camera fix.
+
+Wind vane. The vane's direction is low-passed on the unit circle (`WindVaneFilter`); while the
+filter's resultant length is below `vane_min_resultant` (a gust spinning the vane, thesis 6.1)
+its direction means nothing, so the vane-source heading reference holds the last steady direction
+and "Set Reference Point" is refused; the change each way is an event ("wind_vane").
 """
 from __future__ import annotations
 
@@ -81,6 +86,7 @@ class GroundStation:
         self.clock = clock
         self.calibration = Calibration(config.calibration)
         self._vane = self.calibration.wind_vane_filter()
+        self._vane_steady = True       # the first sample has resultant length 1
         self._radio = PortReceiver("radio", LinkParser("down"), {"IMU": ("seq", 256)})
         self._camera = PortReceiver("camera", CameraParser(), {"TRACK": ("frame", 65536)})
         timeout_us = _us(config.link_timeout_s)
@@ -140,8 +146,8 @@ class GroundStation:
                 self._imu = reading
                 if reading.compass_deg is not None:
                     self._compass = (reading.compass_deg, t_us)
-                vane_deg = self._vane.update(reading.wind_from_deg, t)
-                self.loop.references.update_wind_vane(vane_deg)
+                self._vane.update(reading.wind_from_deg, t)
+                self._follow_wind_vane(t_us)
             elif p.name == "GPS":
                 self._gps = gps_reading(p.fields, t, cal)
         if self._radio_link.saw_valid(t_us):
@@ -234,7 +240,7 @@ class GroundStation:
         t_us = self._command_time_us()
         source = parse_heading_source(source, "heading source")
         self.loop.references.select_heading_source(source)
-        if source is HeadingSource.WIND_VANE:
+        if source is HeadingSource.WIND_VANE and self._vane_steady:
             self.loop.references.update_wind_vane(self._vane.direction_deg)
         self._event(t_us, "heading_source", source=source.value)
 
@@ -246,7 +252,13 @@ class GroundStation:
         t_us = self._command_time_us()
         compass = self._fresh_compass(t_us)
         fix = self._fresh_camera(t_us)
-        self.loop.references.set_reference_point(fix, compass, self._vane.direction_deg)
+        if (self.loop.references.heading_source is HeadingSource.WIND_VANE
+                and self._vane.direction_deg is not None and not self._vane_steady):
+            raise ValueError(
+                f"set_reference_point: the wind vane is unsteady (resultant length "
+                f"{self._vane.resultant_length:.2f} < vane_min_resultant "
+                f"{self.config.vane_min_resultant:g}): its direction is no reference")
+        self.loop.references.set_reference_point(fix, compass, self._steady_vane_deg())
         refs = self.loop.references
         self._event(t_us, "reference_point", heading_ref_deg=refs.heading_reference_deg(),
                     position_ref_m=list(refs.position_reference_m))
@@ -397,6 +409,7 @@ class GroundStation:
         return Snapshot(
             t_s=t_us / 1e6, imu=imu, gps=self._gps, camera=self._camera_reading,
             wind_from_filtered_deg=self._vane.direction_deg,
+            wind_vane_steady=self._vane_steady,
             radio_counters=self._radio.counters(), camera_counters=self._camera.counters(),
             sent=dict(self._uplink.sent), link=link, heading=heading_view,
             position=position_view, motors=motors,
@@ -445,6 +458,24 @@ class GroundStation:
         if self._origin_us is not None and t_us < self._now_us:
             raise ValueError(f"t_s: time ran backwards ({t_s!r} s after {self._now_us / 1e6!r} s)")
         return t_us
+
+    def _follow_wind_vane(self, t_us: int) -> None:
+        """After a vane sample: the vane reference follows the filter while it is steady and
+        holds its last steady direction while it is not (thesis 6.1's gusts spin the vane)."""
+        vane = self._vane
+        steady = vane.resultant_length >= self.config.vane_min_resultant
+        if steady != self._vane_steady:
+            self._vane_steady = steady
+            held = None if steady else self.loop.references.wind_vane_deg
+            self._event(t_us, "wind_vane", state="steady" if steady else "unsteady",
+                        resultant_length=round(vane.resultant_length, 3),
+                        **({"holding_deg": round(held, 2)} if held is not None else {}))
+        if steady:
+            self.loop.references.update_wind_vane(vane.direction_deg)
+
+    def _steady_vane_deg(self) -> float | None:
+        """The filtered vane direction if it means something now, else None."""
+        return self._vane.direction_deg if self._vane_steady else None
 
     def _command_time_us(self) -> int:
         """Operator commands act at the clock's now, or at the latest time fed if that is later

@@ -44,7 +44,8 @@ def sensors_text(s: Snapshot) -> str:
             f"accel x {_f(imu.accel_x_mps2, '.2f')} y {_f(imu.accel_y_mps2, '.2f')} m/s^2   "
             f"pitch {_f(imu.pitch_deg, '.1f')} roll {_f(imu.roll_deg, '.1f')} deg",
             f"wind {_f(imu.wind_speed_mps, '.2f', 'm/s')} from {_f(imu.wind_from_deg, '.0f')} "
-            f"(filtered {_f(s.wind_from_filtered_deg, '.0f')}) deg   status {' '.join(imu.status) or '-'}",
+            f"(filtered {_f(s.wind_from_filtered_deg, '.0f')}"
+            f"{'' if s.wind_vane_steady else ', UNSTEADY'}) deg   status {' '.join(imu.status) or '-'}",
         ]
     else:
         lines.append("no IMU packet yet")

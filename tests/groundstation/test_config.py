@@ -12,13 +12,14 @@ def test_defaults():
         (False, False, 0.5, HeadingSource.COMPASS)
     assert c.heading_reference_deg is None and c.position_reference_m == (0.0, 0.0)
     assert c.tether_length_m == 5.0 and c.link_timeout_s == 1.0 and c.camera_height_m is None
+    assert c.vane_min_resultant == 0.5
 
 
 def test_every_key():
     c = GroundStationConfig.from_mapping({
         "heading_on": True, "position_on": True, "heading_ts_s": 1.0, "heading_source": "vane",
         "heading_reference_deg": 30, "position_reference_m": [1, -2.5], "tether_length_m": 20,
-        "camera_height_m": 18.5, "link_timeout_s": 0.5,
+        "camera_height_m": 18.5, "link_timeout_s": 0.5, "vane_min_resultant": 0.3,
         "calibration": {"gyro_zero_v": 2.45, "camera_fov_deg": 50.0},
         "mixer": {"dead_band_policy": "pass_through", "reverse_efficiency": 0.75}})
     assert c.heading_source is HeadingSource.WIND_VANE and c.heading_ts_s == 1.0
@@ -26,6 +27,7 @@ def test_every_key():
     assert c.calibration.gyro_zero_v == 2.45 and c.calibration.camera_fov_deg == 50.0
     assert c.mixer.dead_band_policy is DeadBandPolicy.PASS_THROUGH
     assert c.mixer.reverse_efficiency == 0.75
+    assert c.vane_min_resultant == 0.3
 
 
 @pytest.mark.parametrize("table, message", [
@@ -36,6 +38,8 @@ def test_every_key():
     ({"tether_length_m": "long"}, "groundstation.tether_length_m: expected a number"),
     ({"tether_length_m": -5}, "groundstation.tether_length_m: expected a positive"),
     ({"link_timeout_s": 0}, "groundstation.link_timeout_s: expected a positive"),
+    ({"vane_min_resultant": 1.0}, "groundstation.vane_min_resultant: expected a resultant length in [0, 1)"),
+    ({"vane_min_resultant": -0.1}, "groundstation.vane_min_resultant: expected a resultant length"),
     ({"position_reference_m": [1]}, "groundstation.position_reference_m: expected [x, y]"),
     ({"calibration": {"gyro_zer_v": 2.5}}, "groundstation.calibration.gyro_zer_v: unknown key"),
     ({"calibration": {"gyro_zero_v": "2.5"}}, "groundstation.calibration.gyro_zero_v: expected a number"),

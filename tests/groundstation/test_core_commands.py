@@ -105,6 +105,91 @@ def test_the_wind_vane_source_follows_the_filtered_vane():
     assert math.isclose(snap.heading_reference_deg, (256.5 * 5 / 1024) * 72, abs_tol=1e-9)
 
 
+SPIN_CODE_STEP = 102        # 102 of 1024 codes = 35.9 deg a sample: a full turn every 0.2 s
+
+
+def _spin(rig, t0, t1, seen):
+    """A gust spinning the vane (thesis 6.1) from t0 to t1; the snapshot after each packet."""
+    k = int(round(t0 / 0.02))
+    while k * 0.02 <= t1 + 1e-9:
+        rig.radio(imu_packet(seq=k & 0xFF, compass_tenths_deg=900,
+                             vane_raw=(k * SPIN_CODE_STEP) % 1024), k * 0.02)
+        seen.append(rig.gs.snapshot())
+        k += 1
+
+
+def _vane_events(rig):
+    """The log's "wind_vane" notes (stream 5), in order."""
+    notes = [json.loads(r.data) for r in rig.records()[0] if r.stream_id == 5]
+    return [n for n in notes if n.get("event") == "wind_vane"]
+
+
+def test_a_spinning_vane_holds_the_heading_reference_until_it_steadies():
+    # thesis 6.1: a gust spins the vane through 360 deg; the filtered direction then means
+    # nothing, so the heading controller keeps the last steady one instead of chasing it
+    rig = Rig(heading_source="vane", heading_on=True, heading_ts_s=0.5)
+    _live(rig, 0.0, 10.0, vane=256)                  # steady at 90.18 deg
+    seen = [rig.gs.snapshot()]
+    _spin(rig, 10.02, 16.0, seen)
+    steady = [s for s in seen if s.wind_vane_steady]
+    unsteady = [s for s in seen if not s.wind_vane_steady]
+    assert unsteady, "the spin never made the vane unsteady"
+    held = steady[-1].wind_from_filtered_deg        # the last steady filtered direction
+    # the vane's direction goes on wandering, the reference does not
+    assert {s.heading_reference_deg for s in unsteady} == {held}
+    spread = max(abs((s.wind_from_filtered_deg - held + 180) % 360 - 180) for s in unsteady)
+    assert spread > 10.0, spread                     # so the hold is doing something
+    # the heading controller's samples in the gust use the held reference
+    t_unsteady_s = unsteady[0].t_s
+    in_gust = [r for r in rig.control_records()
+               if t_unsteady_s * 1e6 < r["t_us"] <= 16.0e6 and r["flags"] & 1]   # heading_on
+    assert in_gust and {r["heading_ref_deg"] for r in in_gust} == {held}
+    # the wind settles at 180 deg: the reference follows again; after 10 s = 5 tau the old
+    # vector's weight is exp(-5) = 0.0067, so the direction is within asin(0.0067) = 0.39 deg
+    _live(rig, 16.02, 26.0, vane=512)                # (512.5 x 5 / 1024) x 72 = 180.18 deg
+    snap = rig.gs.snapshot()
+    assert snap.wind_vane_steady
+    assert abs(snap.heading_reference_deg - 180.18) < 0.5
+    assert snap.heading_reference_deg == snap.wind_from_filtered_deg
+    events = _vane_events(rig)
+    assert [e["state"] for e in events] == ["unsteady", "steady"]
+    assert events[0]["holding_deg"] == round(held, 2) and events[0]["resultant_length"] < 0.5
+
+
+def test_set_reference_point_on_an_unsteady_vane_is_refused_and_changes_nothing():
+    rig = Rig(heading_source="vane")
+    _live(rig, 0.0, 10.0, vane=256)
+    _spin(rig, 10.02, 16.0, [])
+    assert not rig.gs.snapshot().wind_vane_steady
+    before = rig.gs.snapshot()
+    with pytest.raises(ValueError, match="wind vane is unsteady"):
+        rig.gs.set_reference_point()
+    after = rig.gs.snapshot()
+    assert after.heading_reference_deg == before.heading_reference_deg
+    assert after.position_reference_m == before.position_reference_m
+
+
+def test_selecting_the_vane_while_it_spins_takes_the_held_direction():
+    rig = Rig(heading_source="compass", heading_reference_deg=0.0)
+    _live(rig, 0.0, 10.0, vane=256)
+    seen = []
+    _spin(rig, 10.02, 16.0, seen)
+    held = [s for s in seen if s.wind_vane_steady][-1].wind_from_filtered_deg
+    rig.gs.select_heading_source("wind_vane")
+    assert rig.gs.snapshot().heading_reference_deg == held
+
+
+def test_vane_min_resultant_0_follows_the_vane_whatever_it_does():
+    # the thesis's own behaviour (it follows its filtered vane, 5.1.5): no hold
+    rig = Rig(heading_source="vane", vane_min_resultant=0.0)
+    _live(rig, 0.0, 10.0, vane=256)
+    seen = []
+    _spin(rig, 10.02, 16.0, seen)
+    assert all(s.wind_vane_steady for s in seen)
+    assert all(s.heading_reference_deg == s.wind_from_filtered_deg for s in seen)
+    assert _vane_events(rig) == []
+
+
 def test_the_controllers_view_shows_a_typed_heading_reference_at_once():
     # the reference in force now, not the one of the last sample (up to one Ts old); the
     # measurement and the error stay those the controller last acted on
