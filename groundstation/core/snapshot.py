@@ -18,7 +18,12 @@ from groundstation.core.receiver import PortCounters
 
 @dataclass(frozen=True)
 class ControllerView:
-    """Thesis fig 4.8's "Controller's Data" for one controller, as of its last sample."""
+    """Thesis fig 4.8's "Controller's Data" for one controller.
+
+    The heading's `reference` is the one in force now; everything else (and the position's
+    reference, which is the reference point turned into body x at that sample's heading) is as
+    of the controller's last sample.
+    """
 
     on: bool
     state: str                  # "off", "running" or "waiting: <why>"
@@ -62,6 +67,7 @@ class Snapshot:
     gps: GpsReading | None
     camera: CameraReading | None
     wind_from_filtered_deg: float | None
+    wind_vane_steady: bool      # resultant length >= vane_min_resultant (else the vane ref holds)
     radio_counters: PortCounters
     camera_counters: PortCounters
     sent: dict[str, int]
