@@ -102,7 +102,10 @@ class UART:
         self.rx_framing_errors = 0
         self._rx_fifo = deque()
         self._rx_pending = deque()
-        self._recent = deque(maxlen=4)
+        # frames on the RX wire that a pending or future stop-bit sample may still read, in start
+        # order, as (start, byte, baud, end): pruned by time, not by count, since a sender may
+        # announce a whole message ahead (devices/serial_tx.py)
+        self._recent = deque()
         self._tx_flag_event_h = None
         self._tx_end = sched.now
         self.reset()
@@ -340,12 +343,20 @@ class UART:
     def _on_frame(self, start, byte, baud):
         if not self.enabled:
             return
-        frame = (start, byte, baud)                # a Frame's fields, as a plain tuple
-        self._recent.append(frame)
+        frame = (start, byte, baud, start + FRAME_BITS * self.fcy_hz / baud)   # a Frame's fields + end
         if self._values[self._brg] != self._brg_value:
             self._brg_changed()
         if start < self._rx_busy_until:
             start = self._rx_busy_until  # still sampling the previous frame: the line is seen low later
+        recent = self._recent
+        if recent:
+            # samples still to take begin at the first pending frame's sampling start (or at this
+            # one's): a frame that ends by then can no longer be read
+            pend = self._rx_pending
+            first = pend[0][0] if pend else start
+            while recent and recent[0][3] <= first:
+                recent.popleft()
+        recent.append(frame)
         self._rx_busy_until = done = start + self._rx_done_offset
         h = self.sched._push(done, self._rx_done_cb)
         self._rx_pending.append((start, frame, h))
@@ -361,7 +372,7 @@ class UART:
 
     def _line(self, t):
         """Line level at cycle t from the recent frames (idle high)."""
-        for start, byte, baud in self._recent:
+        for start, byte, baud, _ in self._recent:
             tb = self.fcy_hz / baud
             k = int((t - start) // tb)
             if 0 <= k < FRAME_BITS:

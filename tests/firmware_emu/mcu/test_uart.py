@@ -184,3 +184,48 @@ def test_a_reset_during_a_transmission_lets_the_byte_on_the_line_finish_before_t
     m.sfr.write("U1STA", 0x0400)
     m.sfr.write("U1TXREG", ord("C"))
     assert [(f.start_cycle, f.byte) for f in frames] == [(1000, ord("A")), (1640, ord("B")), (1640, ord("C"))]
+
+
+def _received(data, baud, ahead, retract_at=None, resend=b""):
+    """Bytes (and FERR bits) UART1 at 115200 reads from `data` sent back to back at `baud`: all
+    announced at cycle 0 with send_bytes (`ahead`, as the GPS receiver and the camera do), or each
+    frame put on the wire by an event at its own start cycle. With `retract_at = k`, frames k..
+    are withdrawn once announced and `resend` goes out from frame k's start instead."""
+    m = _uart_mcu()
+    wire = Wire("rx", FCY)
+    m.uart1.connect(rx=wire)
+    step = wire.frame_cycles(baud)
+    starts = [int(round(k * step)) for k in range(len(data))]
+    if ahead:
+        wire.send_bytes(0, data, baud)
+        if retract_at is not None:
+            wire.retract(starts[retract_at])
+            wire.send_bytes(starts[retract_at], resend, baud)
+    else:
+        for c, b in zip(starts, data):
+            m.sched.at(c, lambda c=c, b=b: wire.put(c, b, baud))
+    got = []
+    for t in range(0, int(len(data) * step) + 2000, 50):   # read faster than frames arrive
+        m.run_until(t)
+        while m.sfr.U1STA.URXDA:
+            ferr = m.sfr.U1STA.FERR                       # FERR belongs to the word at the head
+            got.append((m.sfr.read("U1RXREG"), ferr))
+    assert m.uart1.rx_overruns == 0
+    return got
+
+
+# 16 bytes of every bit pattern class (a fixed draw, so failures reproduce)
+_MIXED = bytes([0x00, 0xFF, 0x55, 0xAA, 0x0F, 0xF0, 0x81, 0x7E, 0x45, 0x46, 0x47, 0x48, 0xC3, 0x3C, 0x01, 0x80])
+
+
+@pytest.mark.parametrize("mismatch", [0.01, -0.01, 0.03, -0.03, 0.07, -0.07])
+def test_a_mismatched_sender_reads_the_same_announced_ahead_or_just_in_time(mismatch):
+    # The waveform on the line is the same however early the sender announced it, so the
+    # receiver must make the same bytes and framing errors of it: 16 frames announced at once
+    # (more than the 4-deep FIFO and its shift register hold) against one frame at a time.
+    baud = 115200 * (1 + mismatch)
+    ahead = _received(_MIXED, baud, ahead=True)
+    assert ahead == _received(_MIXED, baud, ahead=False)
+    if abs(mismatch) <= 0.03:                          # inside the +-5 % tolerance: every byte right
+        assert ahead == [(b, 0) for b in _MIXED]
+
