@@ -369,6 +369,16 @@ class UART:
             else:
                 keep.append(item)
         self._rx_pending = keep
+        recent = self._recent                     # withdrawn frames are not on the line
+        while recent and recent[-1][0] >= from_cycle:
+            recent.pop()
+        # the receiver is busy only with the frames that stay: until the last one's stop-bit
+        # sample, or (none pending) no longer than now; a withdrawn frame's horizon would delay
+        # the replacement's sampling
+        if keep:
+            self._rx_busy_until = keep[-1][2][0]
+        elif self._rx_busy_until > self.sched.now:
+            self._rx_busy_until = self.sched.now
 
     def _line(self, t):
         """Line level at cycle t from the recent frames (idle high)."""

@@ -229,3 +229,27 @@ def test_a_mismatched_sender_reads_the_same_announced_ahead_or_just_in_time(mism
     if abs(mismatch) <= 0.03:                          # inside the +-5 % tolerance: every byte right
         assert ahead == [(b, 0) for b in _MIXED]
 
+
+
+def test_frames_withdrawn_from_the_wire_are_not_sampled():
+    # 3 % fast sender (decoded bit by bit, not by the matching-baud shortcut): 8 frames announced,
+    # frames 3.. withdrawn and replaced (as SerialTransmitter.set_baud does); the receiver reads
+    # the replacements at their own start edges, never the withdrawn bytes
+    baud = 115200 * 1.03
+    got = _received(b"ABCDEFGH", baud, ahead=True, retract_at=3, resend=b"xyzuv")
+    assert got == [(b, 0) for b in b"ABCxyzuv"]
+
+
+def test_frames_withdrawn_and_resent_at_the_receivers_baud_arrive_on_time():
+    # the receiver's "still sampling the previous frame" horizon must not stay at a withdrawn
+    # frame's: the replacement's first byte completes at its own stop-bit sample
+    m = _uart_mcu()
+    wire = Wire("rx", FCY)
+    m.uart1.connect(rx=wire)
+    wire.send_bytes(0, b"ABCDEF", 115200)
+    wire.retract(640)
+    wire.send(640, ord("x"), 115200)
+    m.run_until(640 + 9 * 64 + 9 * 4 - 1)
+    assert m.sfr.read("U1RXREG") == ord("A") and m.sfr.U1STA.URXDA == 0
+    m.run_until(640 + 9 * 64 + 9 * 4)             # the stop-bit sample of 'x' (as for any byte)
+    assert m.sfr.read("U1RXREG") == ord("x")
