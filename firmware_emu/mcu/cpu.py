@@ -574,6 +574,9 @@ class CPU:
         self._update_threshold()
         if until > self.sched.now:
             self._disi_event = self.sched.at(until, self._disi_end)
+        elif self._best_pending() is not None:
+            # DISICNT = 0 ends the DISI now: a request it masked is taken now, as at _disi_end
+            self.interrupt_request()
 
     def _disi_end(self):
         self._disi_event = None

@@ -127,6 +127,31 @@ def test_disi_masks_levels_1_to_6_for_n_plus_1_cycles_but_not_level_7():
     assert mcu.sfr.INTCON2.DISI == 0
 
 
+
+@pytest.mark.parametrize("from_a_routine", [False, True])
+def test_writing_disicnt_0_ends_disi_and_lets_the_masked_request_in_at_once(from_a_routine):
+    # DS70135 sec 5: DISICNT counts down the DISI; writing 0 ends it. A request masked by DISI
+    # is then taken at that cycle, as when the count expires by itself.
+    log = []
+
+    def setup(m):
+        m.cpu.disi(5000)                         # DISI #5000 at cycle 0: masked until 5001
+        if from_a_routine:
+            yield 100
+            m.sfr.DISICNT = 0                     # main loop: DISICNT = 0 at cycle 100
+    mcu = make_mcu(setup)
+    mcu.attach_isr("T1", _isr(mcu, "T1", 5, log))
+    _prio(mcu, "T1", 3)
+    _raise_at(mcu, 50, "T1")
+    if not from_a_routine:
+        mcu.sched.at(100, lambda: mcu.sfr.write("DISICNT", 0))
+    mcu.run_until(99)
+    assert log == [] and mcu.sfr.INTCON2.DISI == 1
+    mcu.run_until(3000)
+    assert mcu.sfr.INTCON2.DISI == 0 and mcu.sfr.read("DISICNT") == 0
+    assert log[0] == ("T1", "start", 100 + LAT)
+    assert mcu.stats().sources["T1"].latency_max_cycles == 100 - 50 + LAT
+
 def test_nstdis_disables_nesting():
     log = []
     mcu = make_mcu()
