@@ -44,7 +44,9 @@ class ADC:
         self._input_units = [None] * N_INPUTS
         self.conversions = 0
         self._waiters = []
-        self.done = Notified(lambda: bool(self.sfr.values["ADCON1"] & 1), self._waiters)
+        # DONE as firmware reads it (_read_adcon1: 0 while an auto-convert conversion runs, though
+        # the stored bit still holds the previous conversion's 1)
+        self.done = Notified(lambda: bool(self._read_adcon1() & 1), self._waiters)
         self._end_cb = self._conversion_end
         self._auto_end_cb = self._auto_end
         self._handle = None

@@ -111,3 +111,23 @@ def test_unmodelled_modes_are_rejected_by_name():
         m.sfr.ADCON2 = 0x0100
     with pytest.raises(ADCConfigError, match="SSRC"):
         m.sfr.ADCON1 = 0x8020
+
+
+def test_waiting_for_done_agrees_with_adcon1_done_in_continuous_auto_convert():
+    # ADCON1 = ADON | SSRC 111 | ASAM; SAMC = 1 TAD, ADCS = 7 -> TAD 4 Tcy: each conversion is
+    # 1 + 12 TAD = 52 cycles, the k-th ending at 52 k. DONE reads 0 from the start of each
+    # conversion (4 cycles after the previous end) until its end (DS70135 sec 18), so
+    # `yield mcu.adc.done` entered mid-conversion must wait for that conversion's end.
+    seen = []
+
+    def setup(m):
+        m.sfr.ADCON3 = 0x0107
+        m.sfr.ADCON1 = 0x80E4
+        for _ in range(6):
+            yield m.adc.done                      # while (!ADCON1bits.DONE);
+            seen.append((m.now, m.sfr.ADCON1.DONE))
+            yield 20                              # lands inside the next conversion (4..52)
+    m = make_mcu(setup)
+    m.adc.attach(0, lambda t: 1.0)
+    m.run_until(1000)
+    assert seen == [(52 * k, 1) for k in range(1, 7)]
