@@ -8,6 +8,9 @@ computed from those start cycles on read. No event is spent per byte unless a TX
 has to be raised at a byte's hand-over to the shift register (UTXISEL = 0: each hand-over;
 UTXISEL = 1: the hand-over that empties the buffer). While U?TXIF is already 1 and the source is
 disabled, no further flag events are scheduled (so missed counts of a polled TX flag stay 0).
+One hand-over, at most one rise: a pending flag event is the earliest hand-over still to come and
+is kept (several bytes written in one cycle each get theirs), and a hand-over that has happened is
+never scheduled again (a flag cleared in the cycle of a hand-over stays cleared).
 
 Receive: each frame on the RX wire becomes one event at the receiver's stop-bit sample. The
 receiver samples the line itself, at its own bit time, three times per bit at 16x-clock ticks
@@ -185,6 +188,13 @@ class UART:
             self._oerr = False
             self._rx_fifo.clear()
         utxen = bool(new & STA_UTXEN)
+        if (new ^ cur) & STA_UTXISEL and self.tx_enabled:
+            # the other interrupt mode raises the flag at other hand-overs: schedule afresh
+            h = self._tx_flag_event_h
+            if h is not None:
+                h[3] = None
+                self._tx_flag_event_h = None
+            self._schedule_tx_flag()
         if utxen and not self.tx_enabled:
             self.tx_enabled = True
             # the buffer is empty when the transmitter is enabled: the TX interrupt condition holds
@@ -288,39 +298,38 @@ class UART:
             self._tx_flag_event_h = h = [start, PRIO_PERIPHERAL, seq, self._tx_flag_cb]
             heappush(sched._heap, h)
         else:
-            self._schedule_tx_flag()
+            # UTXISEL = 0: every hand-over raises the flag. A pending event is for an earlier
+            # byte's hand-over (starts only grow) and schedules the next one when it runs
+            h = self._tx_flag_event_h
+            if h is None or h[3] is None:
+                self._tx_flag_event_h = self.sched._push(start, self._tx_flag_cb)
 
     def _next_tx_flag_cycle(self):
-        """Cycle of the next hand-over to the shift register that sets UxTXIF, or None."""
+        """Cycle of the next hand-over to the shift register that is still to raise UxTXIF, or
+        None. Hand-overs at or before now without a pending event have happened: each raised the
+        flag (its event ran) or found it already 1 with the source disabled (no event was spent).
+        """
         now = self.sched.now
-        if self.sfr.values[self._r["STA"]] & STA_UTXISEL:
+        if self.sfr.values[self._sta] & STA_UTXISEL:
             last = self._tx_last_start
-            return last if last >= now else None   # the hand-over that empties the buffer
+            return last if last > now else None    # the hand-over that empties the buffer
         for start in self._tx_queue:
-            if start >= now:
+            if start > now:
                 return start
-        return now if self._tx_last_start == now else None
+        return None
 
     def _schedule_tx_flag(self):
+        """Firmware cleared U?TXIF or changed U?TXIE: make sure the next hand-over that should
+        raise the flag has its event. An event already pending is kept (it is the earliest: replacing
+        it lost a UTXISEL = 0 hand-over); none is scheduled for a hand-over that has happened
+        (rescheduling one of this cycle raised the flag twice for one byte)."""
         src = self.tx_src
         if src.flag and not src.enabled:
             return
-        now = self.sched.now                       # _next_tx_flag_cycle, inline
-        if self.sfr.values[self._sta] & STA_UTXISEL:
-            t = self._tx_last_start
-            if t < now:
-                t = None
-        else:
-            for t in self._tx_queue:
-                if t >= now:
-                    break
-            else:
-                t = now if self._tx_last_start == now else None
         h = self._tx_flag_event_h
         if h is not None and h[3] is not None:
-            if t is not None and h[0] == t:
-                return
-            h[3] = None
+            return
+        t = self._next_tx_flag_cycle()
         self._tx_flag_event_h = None if t is None else self.sched._push(t, self._tx_flag_cb)
 
     def _tx_flag_event(self):

@@ -253,3 +253,89 @@ def test_frames_withdrawn_and_resent_at_the_receivers_baud_arrive_on_time():
     assert m.sfr.read("U1RXREG") == ord("A") and m.sfr.U1STA.URXDA == 0
     m.run_until(640 + 9 * 64 + 9 * 4)             # the stop-bit sample of 'x' (as for any byte)
     assert m.sfr.read("U1RXREG") == ord("x")
+
+
+def _tx_flag_rises(setup, until=4000, ie=True):
+    """Cycles at which U1TXIF rises (UTXISEL = 0 unless `setup` says otherwise): as the entries of
+    an ISR that clears it at once (ie), and as the trace's FLAG records (without the rise at
+    cycle 0 that enabling the transmitter makes, which main clears before `setup`)."""
+    from firmware_emu.mcu.trace import read_trace
+    import tempfile, os
+    rises = []
+
+    def isr():
+        rises.append(m.irq["U1TX"].flag_cycle)
+        m.irq.clear_flag(m.irq["U1TX"])
+        yield 5
+
+    def main():
+        s = m.sfr
+        s.U1BRG = BRG_115200
+        s.U1MODE = 0x8000
+        s.U1STA = 0x0400                          # UTXEN (the empty buffer raises U1TXIF), UTXISEL = 0
+        m.irq.clear_flag(m.irq["U1TX"])
+        if ie:
+            s.IPC2.U1TXIP = 1
+            s.IEC0.U1TXIE = 1
+        yield from setup(m)
+        while True:
+            yield IDLE
+    m = MCU()
+    m.load(main, {"U1TX": isr})
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "t.trc")
+        m.trace_to(path)
+        m.power_on()
+        m.run_until(until)
+        m.stop_trace()
+        flags = [(r.cycle, r.value) for r in read_trace(path) if r.kind == "FLAG" and r.name == "irq.U1TX"]
+    ups = [c for c, v in flags if v == 1]
+    assert ups[0] == 0 and flags[1] == (0, 0)      # UTXEN's rise, cleared by main
+    return rises, ups[1:], m
+
+
+def test_utxisel_0_interrupts_at_every_hand_over_also_for_bytes_written_in_one_cycle():
+    # DS70135 sec 17: UTXISEL = 0, the flag rises each time a word moves from the buffer to the
+    # shift register. Three bytes written at cycle 0: 'A' goes straight in (cycle 0), 'B' at 640,
+    # 'C' at 1280 (10 x 16 x (BRG + 1) = 640 cycles per frame).
+    def setup(m):
+        for b in b"ABC":
+            m.sfr.U1TXREG = b
+        yield 0
+    rises, flag_rises, _ = _tx_flag_rises(setup)
+    assert rises == [0, 640, 1280] and flag_rises == [0, 640, 1280]
+
+
+def test_utxisel_0_a_flag_cleared_in_the_cycle_of_a_hand_over_does_not_rise_again_for_it():
+    # Polled (U1TXIE = 0). 'A' written at cycle 100 into the idle transmitter goes straight to the
+    # shift register: the flag rises at 100; an event later in cycle 100 clears it: it must stay
+    # 0 (one hand-over, one rise). Then 'B', 'C' written at 2000: rises at 2000 (B) and is
+    # cleared at 2640 (the routine's cost ends in the cycle of C's hand-over, which found the
+    # flag still 1): it must stay 0 after that too.
+    seen = []
+
+    def setup(m):
+        clear = lambda: m.irq.clear_flag(m.irq["U1TX"])
+        m.sched.at(100, lambda: (m.sfr.write("U1TXREG", 0x41), m.sched.at(100, clear)))
+        yield 2000
+        m.sfr.U1TXREG = 0x42
+        m.sfr.U1TXREG = 0x43
+        yield 640
+        clear()                                   # IFS0bits.U1TXIF = 0 at cycle 2640
+        yield 1
+        seen.append(m.irq["U1TX"].flag)
+    _, flag_rises, m = _tx_flag_rises(setup, ie=False)
+    assert flag_rises == [100, 2000] and seen == [0]
+    assert m.irq["U1TX"].missed == 0
+
+
+def test_switching_utxisel_moves_the_tx_flag_to_the_new_modes_hand_over():
+    # 3 bytes at cycle 0 with UTXISEL = 0 (flag at 0, 640, 1280); at cycle 10 firmware sets
+    # UTXISEL = 1: only the hand-over that empties the buffer ('C' at 1280) raises it from then on
+    def setup(m):
+        for b in b"ABC":
+            m.sfr.U1TXREG = b
+        yield 10
+        m.sfr.U1STA.UTXISEL = 1
+    rises, _, _ = _tx_flag_rises(setup)
+    assert rises == [0, 1280]
