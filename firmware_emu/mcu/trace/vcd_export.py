@@ -5,23 +5,39 @@ Scopes: `cpu.ipl`; `irq.<SRC>.flag` and `irq.<SRC>.in_service`; `sig.*` for pins
 `uart1.rx` (byte | 0x100 on a framing error). Time: unit="ns" stamps each change at
 round(cycle x 1e9 / Fcy) ns (timescale 1 ns); unit="cycle" stamps it at the cycle number, with
 timescale 1 ns declared and the header comment saying 1 unit = 1 Tcy.
+
+A trace that is truncated or corrupt raises reader.TraceFormatError (one line); so does a value
+its VCD variable cannot hold (IPL > 7, a pin level other than 0/1, a UART word > 0x1FF), which
+can only come from a corrupt file.
+
+Command line: `python -m firmware_emu.mcu.trace.vcd_export TRACE VCD [--unit ns|cycle]`.
 """
+import argparse
+import sys
+
 from vcd import VCDWriter
 
-from .reader import read_header, read_trace
+from .reader import TraceFormatError, read_header, read_trace
+
+_EXPORTED = {"FLAG": "irq", "MISSED": "irq", "ISR_ENTER": "irq", "ISR_EXIT": "irq",
+             "IPL": "ipl", "SIGNAL": "wire", "BYTE": "byte"}
+# largest value each variable holds: IPL 0..7 (3 bits), a pin 0/1, a UART word 9 bits
+_MAX = {"ipl": 7, "wire": 1, "byte": 0x1FF}
 
 
 def _vars_of(path):
     kinds = {}
     for r in read_trace(path):
-        if r.kind in ("FLAG", "MISSED", "ISR_ENTER", "ISR_EXIT"):
-            kinds.setdefault(r.name, "irq")
-        elif r.kind == "IPL":
-            kinds[r.name] = "ipl"
-        elif r.kind == "SIGNAL":
-            kinds[r.name] = "wire"
-        elif r.kind == "BYTE":
-            kinds[r.name] = "byte"
+        k = _EXPORTED.get(r.kind)
+        if k is None:
+            continue
+        had = kinds.setdefault(r.name, k)
+        if had != k:
+            raise TraceFormatError(f"{path}: {r.name} appears as {had} and as {r.kind} "
+                                   f"(cycle {r.cycle}): corrupt trace")
+        if k != "irq" and r.value > _MAX[k]:
+            raise TraceFormatError(f"{path}: {r.kind} {r.name} = {r.value} at cycle {r.cycle} is out of "
+                                   f"range (max {_MAX[k]}): corrupt trace")
     return kinds
 
 
@@ -29,7 +45,7 @@ def export_vcd(trace_path, vcd_path, unit="ns"):
     if unit not in ("ns", "cycle"):
         raise ValueError(f"export_vcd: unit must be 'ns' or 'cycle', got {unit!r}")
     fcy = read_header(trace_path)["fcy_hz"]
-    kinds = _vars_of(trace_path)
+    kinds = _vars_of(trace_path)     # one full pass first: a corrupt file fails before the VCD is opened
     comment = (f"dsPIC30F4011 model trace; Fcy = {fcy} Hz (Tcy = {1e9 / fcy:.3f} ns); "
                + ("time unit = 1 ns" if unit == "ns" else "time unit = 1 instruction cycle (Tcy), not 1 ns"))
     if unit == "ns":
@@ -67,3 +83,23 @@ def export_vcd(trace_path, vcd_path, unit="ns"):
                 w.change(var[(r.name, "in_service")], t, 0)
             elif r.kind in ("IPL", "SIGNAL", "BYTE"):
                 w.change(var[(r.name, None)], t, r.value)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m firmware_emu.mcu.trace.vcd_export",
+                                description="Convert an MCU event trace (mcu.trace_to) to VCD for GTKWave.")
+    p.add_argument("trace", help="binary trace file written by mcu.trace_to()")
+    p.add_argument("vcd", help="VCD file to write")
+    p.add_argument("--unit", choices=("ns", "cycle"), default="ns",
+                   help="time axis: nanoseconds (default) or instruction cycles (declared as 1 ns, see header)")
+    args = p.parse_args(argv)
+    try:
+        export_vcd(args.trace, args.vcd, unit=args.unit)
+    except (TraceFormatError, OSError) as e:
+        print(f"vcd_export: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

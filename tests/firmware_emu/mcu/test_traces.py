@@ -130,3 +130,94 @@ def test_tracing_changes_nothing_in_the_run(tmp_path):
     b.run_for(0.5)
     b.stop_trace()
     assert a.stats() == b.stats() and a.sched.now == b.sched.now
+
+
+# -- damaged trace files --------------------------------------------------------------------------
+
+def _preempt_trace(tmp_path):
+    trc = str(tmp_path / "p.trc")
+    golden_scenarios.run("preempt", trc)
+    return trc, open(trc, "rb").read()
+
+
+def _write(tmp_path, name, data):
+    path = str(tmp_path / name)
+    with open(path, "wb") as f:
+        f.write(data)
+    return path
+
+
+def test_a_truncated_trace_is_refused_not_read_as_a_shorter_run(tmp_path):
+    from firmware_emu.mcu.trace import TraceFormatError
+    from firmware_emu.mcu.trace.reader import HEADER_BYTES
+    trc, data = _preempt_trace(tmp_path)
+    assert len(list(read_trace(trc))) > 50          # the whole file reads
+    # cut half-way, and at each byte within one record: each leaves a partial record at the end
+    for cut in [len(data) // 2 + k for k in range(16)]:
+        if (cut - HEADER_BYTES) % RECORD.size == 0:
+            continue      # a cut on a record boundary leaves a well-formed file (no end marker; see docs)
+        path = _write(tmp_path, "cut.trc", data[:cut])
+        with pytest.raises(TraceFormatError, match="truncated"):
+            list(read_trace(path))
+    with pytest.raises(TraceFormatError, match="truncated header"):
+        list(read_trace(_write(tmp_path, "h.trc", data[:10])))
+
+
+def test_unknown_kind_and_undefined_name_id_are_refused(tmp_path):
+    from firmware_emu.mcu.trace import TraceFormatError
+    from firmware_emu.mcu.trace.reader import HEADER_BYTES
+    trc, data = _preempt_trace(tmp_path)
+    recs = [(off, RECORD.unpack_from(data, off)) for off in range(HEADER_BYTES, len(data), RECORD.size)]
+    off, (cycle, kind, i, value) = next((o, r) for o, r in recs if r[1] == 1)   # the first FLAG record
+    bad_kind = data[:off] + RECORD.pack(cycle, 77, i, value) + data[off + RECORD.size:]
+    with pytest.raises(TraceFormatError, match=f"unknown record kind 77 at byte {off}"):
+        list(read_trace(_write(tmp_path, "k.trc", bad_kind)))
+    bad_id = data[:off] + RECORD.pack(cycle, kind, 999, value) + data[off + RECORD.size:]
+    with pytest.raises(TraceFormatError, match="name id 999"):
+        list(read_trace(_write(tmp_path, "i.trc", bad_id)))
+
+
+def test_randomly_corrupted_traces_fail_with_one_clear_error_not_inside_pyvcd(tmp_path):
+    # 200 bytes changed (the reviewer's case, where export_vcd died in pyvcd): every one of 20
+    # seeded corruptions must be refused with TraceFormatError, its message on one line, and the
+    # VCD not written. Detection is near-certain at 200 bytes: each hit on a kind or pad byte
+    # (1 in 8 of the bytes) is caught.
+    import random
+    from firmware_emu.mcu.trace import TraceFormatError
+    from firmware_emu.mcu.trace.reader import HEADER_BYTES
+    _, data = _preempt_trace(tmp_path)
+    for seed in range(20):
+        rng = random.Random(seed)
+        bad = bytearray(data)
+        for pos in rng.sample(range(HEADER_BYTES, len(data)), 200):
+            bad[pos] ^= rng.randrange(1, 256)
+        path = _write(tmp_path, "bad.trc", bytes(bad))
+        vcd = tmp_path / "bad.vcd"
+        with pytest.raises(TraceFormatError) as e:
+            export_vcd(path, str(vcd))
+        assert "\n" not in str(e.value) and "bad.trc" in str(e.value), seed
+        assert not vcd.exists(), seed
+
+
+def test_a_well_formed_record_with_an_impossible_value_is_refused_by_export(tmp_path):
+    from firmware_emu.mcu.trace import TraceFormatError
+    from firmware_emu.mcu.trace.reader import HEADER_BYTES
+    trc, data = _preempt_trace(tmp_path)
+    off = next(o for o in range(HEADER_BYTES, len(data), RECORD.size) if data[o + 8] == 5)   # first IPL record
+    cycle, kind, i, _ = RECORD.unpack_from(data, off)
+    path = _write(tmp_path, "v.trc", data[:off] + RECORD.pack(cycle, kind, i, 983040) + data[off + RECORD.size:])
+    assert any(r.value == 983040 for r in read_trace(path))     # the reader cannot know IPL's range
+    with pytest.raises(TraceFormatError, match="IPL cpu.ipl = 983040 .* out of range"):
+        export_vcd(path, str(tmp_path / "v.vcd"))
+
+
+def test_vcd_export_command_reports_a_bad_trace_in_one_line(tmp_path, capsys):
+    from firmware_emu.mcu.trace.vcd_export import main
+    trc, data = _preempt_trace(tmp_path)
+    assert main([trc, str(tmp_path / "ok.vcd"), "--unit", "cycle"]) == 0
+    assert "#2000" in open(tmp_path / "ok.vcd").read()
+    capsys.readouterr()
+    cut = _write(tmp_path, "cut.trc", data[:len(data) // 2 + 3])
+    assert main([cut, str(tmp_path / "x.vcd")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("vcd_export: error: ") and "truncated" in err
