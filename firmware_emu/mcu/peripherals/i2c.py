@@ -61,6 +61,7 @@ class I2C:
         self._waiters = []
         self.idle = Notified(self._is_idle, self._waiters)
         self._handle = None
+        self._ack_slot = None
         self.transactions = 0
         sfr.own("I2CCON", write=self._write_con)
         sfr.own("I2CTRN", write=self._write_trn)
@@ -79,6 +80,7 @@ class I2C:
         if self._handle is not None:
             self._handle.cancel()
         self._handle = None
+        self._fill_ack_slot(1)       # a byte cut short: nobody pulled SDA low
         self._op = None
         self._expect_address = False
         self._target = None
@@ -198,6 +200,7 @@ class I2C:
             else:
                 ack = False
             self._status(ST_ACKSTAT if not ack else 0, ST_TBF | ST_TRSTAT | (0 if not ack else ST_ACKSTAT))
+            self._fill_ack_slot(0 if ack else 1)
             if self.trace is not None:
                 self.trace.periph("I2C", "TX" if ack else "TX_NACK", byte)
         elif op == "RCEN":
@@ -218,6 +221,12 @@ class I2C:
             notify_all(self._waiters)
 
     # -- bus waveform for traces ----------------------------------------------------------------
+    def _fill_ack_slot(self, level):
+        if self._ack_slot is not None:
+            tracer, tok = self._ack_slot
+            self._ack_slot = None
+            tracer.fill(tok, level)
+
     def _emit_bus(self, op, t0, h):
         sig = self.trace.signal
 
@@ -236,7 +245,11 @@ class I2C:
             byte = self._tx_byte if op == "TRN" else self._rx_byte
             nbits = 9 if op == "TRN" else 8
             for i in range(nbits):
-                level = (byte >> (7 - i)) & 1 if i < 8 else 0   # ACK slot drawn low
-                sig("SDA", level, at(2 * i))
+                if i < 8:
+                    sig("SDA", (byte >> (7 - i)) & 1, at(2 * i))
+                else:
+                    # the ACK slot: the slave answers when the byte ends (_end), so its level is
+                    # reserved here and filled there: low = ACK, high (released) = NACK
+                    self._ack_slot = (self.trace, self.trace.reserve_signal("SDA", at(2 * i)))
                 sig("SCL", 1, at(2 * i + 1))
                 sig("SCL", 0, at(2 * i + 2))

@@ -5,6 +5,9 @@ defined once by a DEF record (id, value = name length) followed by the UTF-8 nam
 16 bytes, so a reader needs nothing but the file. Records are written in cycle order: a record
 stamped in the future (a UART byte announced before its start bit, PWM edges within the period
 ahead, I2C bus edges of an operation just started) waits in a small heap until time reaches it.
+A record whose value is only known later (the I2C ACK slot: the slave answers when the byte
+ends) is reserved at its cycle and filled in later; until then every record at or after that
+cycle waits in the heap too, so the file stays in cycle order.
 Tracing off costs one `is not None` test at each hook.
 """
 import heapq
@@ -29,6 +32,8 @@ class Tracer:
         self._flush_bytes = flush_bytes
         self._ids = {}
         self._future = []
+        self._holds = []          # reserved records not yet filled: [cycle, seq, kind, id]
+        self._hold_min = None     # earliest reserved cycle (None: no holds)
         self._seq = 0
         self.records = 0
         self.closed = False
@@ -51,7 +56,7 @@ class Tracer:
         if cycle is None:
             cycle = now
         i = self._id(name)
-        if cycle > now:
+        if cycle > now or (self._hold_min is not None and cycle >= self._hold_min):
             self._seq += 1
             heapq.heappush(self._future, (cycle, self._seq, kind, i, value))
             return
@@ -67,9 +72,27 @@ class Tracer:
             self._f.write(buf)
             buf.clear()
 
+    def reserve(self, kind, name, cycle):
+        """Reserve the record (kind, name) at `cycle`, ordered as if emitted now; its value comes
+        with fill(). Returns the token fill() takes."""
+        self._seq += 1
+        tok = [cycle, self._seq, kind, self._id(name)]
+        self._holds.append(tok)
+        self._hold_min = min(h[0] for h in self._holds)
+        return tok
+
+    def fill(self, tok, value):
+        if self.closed or tok not in self._holds:
+            return
+        self._holds.remove(tok)
+        self._hold_min = min((h[0] for h in self._holds), default=None)
+        heapq.heappush(self._future, (tok[0], tok[1], tok[2], tok[3], value & 0xFFFFFFFF))
+
     def close(self):
         if self.closed:
             return
+        for tok in list(self._holds):
+            self.fill(tok, 1)        # never answered (trace stopped mid-byte): drawn as released
         buf = self._buf
         while self._future:
             c, _, k, fi, v = heapq.heappop(self._future)
@@ -98,6 +121,9 @@ class Tracer:
 
     def signal(self, name, level, cycle=None):
         self.emit(K["SIGNAL"], "sig." + name, level, cycle)
+
+    def reserve_signal(self, name, cycle):
+        return self.reserve(K["SIGNAL"], "sig." + name, cycle)
 
     def uart_byte(self, uart, direction, start, byte, end, ferr=False):
         base = f"{uart.lower()}.{direction.lower()}"

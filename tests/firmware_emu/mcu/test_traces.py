@@ -221,3 +221,55 @@ def test_vcd_export_command_reports_a_bad_trace_in_one_line(tmp_path, capsys):
     assert main([cut, str(tmp_path / "x.vcd")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("vcd_export: error: ") and "truncated" in err
+
+
+def _sda_at_ack_sample(tmp_path, slave_acks):
+    """Write START, an address byte, a data byte, STOP with tracing on; return SDA's level at
+    each byte's 9th SCL rising edge (where the master samples ACK) and ACKSTAT after each."""
+    from firmware_emu.mcu import I2CSlave
+
+    class Slave(I2CSlave):
+        def i2c_address(self, read, cycle):
+            return True
+
+        def i2c_write(self, byte, cycle):
+            return slave_acks
+
+    m = MCU()
+    m.i2c.attach(0x21, Slave())
+    trc = str(tmp_path / f"i2c{slave_acks}.trc")
+    m.load(None)
+    m.power_on()
+    m.trace_to(trc)
+    s = m.sfr
+    s.I2CBRG = 66
+    s.I2CCON = 0x8000
+    ackstat = []
+    for op in ("SEN", 0x42, 0x5A, "PEN"):
+        if op in ("SEN", "PEN"):
+            s.set_field("I2CCON", op, 1)
+        else:
+            s.I2CTRN = op
+        m.run_until(m.now + 1000)     # a byte takes 18 half-periods of ~37 cycles (663)
+        assert m.i2c._op is None
+        if not isinstance(op, str):
+            ackstat.append(s.I2CSTAT.ACKSTAT)
+    m.stop_trace()
+    sda, scl, scl_rises, levels = 1, 1, 0, []
+    for r in read_trace(trc):
+        if r.name == "sig.SDA":
+            sda = r.value
+        elif r.name == "sig.SCL":
+            if r.value == 1 and scl == 0:
+                scl_rises += 1
+                if scl_rises in (9, 18):     # START has no rise: the 9th and 18th are the ACK slots
+                    levels.append(sda)
+            scl = r.value
+    return levels, ackstat
+
+
+def test_i2c_ack_slot_is_drawn_low_on_ack_and_high_on_nack(tmp_path):
+    # address ACKed by the slave both times; the data byte ACKed, then NACKed: the VCD's SDA in
+    # the 9th bit must follow ACKSTAT (0 = ACK = SDA low), not always read as ACK
+    assert _sda_at_ack_sample(tmp_path, True) == ([0, 0], [0, 0])
+    assert _sda_at_ack_sample(tmp_path, False) == ([0, 1], [0, 1])
