@@ -1,46 +1,84 @@
 """Golden timing traces (gpsfake's .chk files are the model): compare a run's text trace with a
 checked-in one and say what moved.
 
-Lines are `cycle KIND name value`. Events are matched by their text without the cycle, k-th
-occurrence with k-th occurrence, so a report reads "T1 flag #3 moved +4 cycles" rather than a
-wall of diff lines.
+Lines are `cycle KIND name value`. The two traces are aligned by longest common subsequences
+(difflib.SequenceMatcher), first of whole lines, then, inside each stretch that differs, of the
+events without their cycles; only then are cycles compared. So one event inserted early reads as
+one "extra" line, not as "every later one moved"; an event found in both at another cycle reads
+"moved: ISR_ENTER irq.T1 1 #3: cycle 104 -> 108 (+4)" (#k = its k-th occurrence in the expected
+trace); events only in one trace are "missing" or "extra"; the same event at the same cycle in
+another place is an order change within that cycle.
 """
+import difflib
 import os
 
 
-def _key_lines(lines):
+class GoldenFormatError(ValueError):
+    """A trace line is not `cycle KIND name value`."""
+
+
+def _parse(lines, label):
+    """[(event text, occurrence k from 0, cycle)] of the meaningful lines; '#' comments and blank
+    lines are skipped."""
     seen = {}
     out = []
-    for line in lines:
+    for n, line in enumerate(lines, 1):
         line = line.strip()
         if not line or line.startswith("#"):
             continue
-        cycle, rest = line.split(" ", 1)
+        parts = line.split(" ", 1)
+        fields = parts[1].split() if len(parts) == 2 else []
+        if not parts[0].isdigit() or len(fields) != 3 or not fields[2].isdigit():
+            raise GoldenFormatError(f"{label} line {n}: {line[:60]!r} is not `cycle KIND name value`")
+        rest = " ".join(fields)
         k = seen.get(rest, 0)
         seen[rest] = k + 1
-        out.append(((rest, k), int(cycle)))
+        out.append((rest, k, int(parts[0])))
     return out
 
 
-def diff_traces(expected_lines, actual_lines, limit=20):
-    """Return a list of human-readable differences (empty when the traces agree)."""
-    exp = _key_lines(expected_lines)
-    act = _key_lines(actual_lines)
-    act_map = dict(act)
-    exp_map = dict(exp)
-    moved, missing, extra = [], [], []
-    for key, c in exp:
-        a = act_map.get(key)
-        if a is None:
-            missing.append(f"missing: {key[0]} #{key[1] + 1} (expected at cycle {c})")
-        elif a != c:
-            moved.append(f"moved: {key[0]} #{key[1] + 1}: cycle {c} -> {a} ({a - c:+d})")
-    for key, c in act:
-        if key not in exp_map:
-            extra.append(f"extra: {key[0]} #{key[1] + 1} at cycle {c}")
-    out = moved + missing + extra
-    if not out and [k for k, _ in exp] != [k for k, _ in act]:
-        out.append("order: same events and cycles, different order within a cycle")
+def diff_traces(expected_lines, actual_lines, limit=20, expected_label="expected", actual_label="actual"):
+    """Return a list of human-readable differences (empty when the traces agree). Raises
+    GoldenFormatError naming the trace and line for a malformed line."""
+    exp = _parse(expected_lines, expected_label)
+    act = _parse(actual_lines, actual_label)
+    moved, missing, extra, order = [], [], [], []
+    # first the lines that agree exactly (event and cycle), so an inserted event does not pull
+    # the later identical ones out of place; then, inside each stretch that does not agree, the
+    # events alone, so an event present in both at different cycles reads as moved
+    top = difflib.SequenceMatcher(None, [(e[0], e[2]) for e in exp], [(a[0], a[2]) for a in act],
+                                  autojunk=False)
+    for tag, i1, i2, j1, j2 in top.get_opcodes():
+        if tag == "equal":
+            continue
+        e_run, a_run = exp[i1:i2], act[j1:j2]
+        sub = difflib.SequenceMatcher(None, [e[0] for e in e_run], [a[0] for a in a_run], autojunk=False)
+        for stag, p1, p2, q1, q2 in sub.get_opcodes():
+            if stag == "equal":
+                for (key, k, c), (_, _, a) in zip(e_run[p1:p2], a_run[q1:q2]):
+                    if a != c:
+                        moved.append(f"moved: {key} #{k + 1}: cycle {c} -> {a} ({a - c:+d})")
+                    else:
+                        order.append(f"order: {key} #{k + 1} at cycle {c} changed place within its cycle")
+                continue
+            missing.extend(e_run[p1:p2])
+            extra.extend(a_run[q1:q2])
+    # an event on both sides at the same cycle that the alignment could not pair is a reordering
+    # within that cycle, not a loss and a gain
+    unpaired = {}
+    for i, (key, _, a) in enumerate(extra):
+        unpaired.setdefault((key, a), []).append(i)
+    taken = set()
+    kept_missing = []
+    for key, k, c in missing:
+        idx = unpaired.get((key, c))
+        if idx:
+            taken.add(idx.pop(0))
+            order.append(f"order: {key} #{k + 1} at cycle {c} changed place within its cycle")
+        else:
+            kept_missing.append(f"missing: {key} #{k + 1} (expected at cycle {c})")
+    kept_extra = [f"extra: {key} #{k + 1} at cycle {a}" for i, (key, k, a) in enumerate(extra) if i not in taken]
+    out = moved + kept_missing + kept_extra + order
     if len(out) > limit:
         out = out[:limit] + [f"... and {len(out) - limit} more"]
     return out
@@ -60,4 +98,4 @@ def check_golden(path, actual_lines, regenerate=None):
         return []
     with open(path) as f:
         expected = f.read().splitlines()
-    return diff_traces(expected, actual_lines)
+    return diff_traces(expected, actual_lines, expected_label=path, actual_label="this run")

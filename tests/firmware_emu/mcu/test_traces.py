@@ -273,3 +273,38 @@ def test_i2c_ack_slot_is_drawn_low_on_ack_and_high_on_nack(tmp_path):
     # the 9th bit must follow ACKSTAT (0 = ACK = SDA low), not always read as ACK
     assert _sda_at_ack_sample(tmp_path, True) == ([0, 0], [0, 0])
     assert _sda_at_ack_sample(tmp_path, False) == ([0, 1], [0, 1])
+
+
+def test_differ_reports_one_inserted_early_event_as_one_extra_not_every_later_one_moved():
+    # T1 every 500 cycles; the actual run has one extra T1 flag (and its ISR) at cycle 50. k-th
+    # with k-th matching called all 3 expected flags and entries moved; aligned, it is 2 extras.
+    exp = []
+    for c in (500, 1000, 1500):
+        exp += [f"{c} FLAG irq.T1 1", f"{c + 4} ISR_ENTER irq.T1 1", f"{c + 40} ISR_EXIT irq.T1 0"]
+    act = ["50 FLAG irq.T1 1", "54 ISR_ENTER irq.T1 1", "90 ISR_EXIT irq.T1 0"] + exp
+    out = diff_traces(exp, act)
+    assert out == ["extra: FLAG irq.T1 1 #1 at cycle 50", "extra: ISR_ENTER irq.T1 1 #1 at cycle 54",
+                   "extra: ISR_EXIT irq.T1 0 #1 at cycle 90"], out
+    # and a real shift still reads as moves: every ISR entry 4 cycles later
+    shifted = [line.replace("4 ISR_ENTER", "8 ISR_ENTER") for line in exp]
+    out = diff_traces(exp, shifted)
+    assert out == [f"moved: ISR_ENTER irq.T1 1 #{k}: cycle {c + 4} -> {c + 8} (+4)"
+                   for k, c in ((1, 500), (2, 1000), (3, 1500))], out
+
+
+def test_differ_reports_a_reordering_within_a_cycle():
+    exp = ["100 FLAG irq.T1 1", "100 FLAG irq.T2 1", "200 FLAG irq.T3 1"]
+    act = ["100 FLAG irq.T2 1", "100 FLAG irq.T1 1", "200 FLAG irq.T3 1"]
+    out = diff_traces(exp, act)
+    assert len(out) == 1 and out[0].startswith("order: ") and "at cycle 100" in out[0], out
+
+
+def test_a_malformed_golden_line_is_named_with_its_file_and_line(tmp_path):
+    from firmware_emu.mcu.trace.golden import GoldenFormatError
+    chk = tmp_path / "g.chk"
+    chk.write_text("# comment\n100 FLAG irq.T1 1\n10O FLAG irq.T2 1\n")
+    with pytest.raises(GoldenFormatError, match=r"g\.chk line 3: '10O FLAG irq.T2 1' is not `cycle KIND name value`"):
+        check_golden(str(chk), ["100 FLAG irq.T1 1"])
+    for bad in ("100", "100 FLAG irq.T1", "100 FLAG irq.T1 x"):
+        with pytest.raises(GoldenFormatError, match="actual line 1"):
+            diff_traces(["100 FLAG irq.T1 1"], [bad])
