@@ -38,11 +38,25 @@ def test_period_is_pr_plus_one_times_prescale(tckps, prescale):
     assert times == [100 * prescale, 200 * prescale, 300 * prescale]
 
 
-def test_thesis_periods_at_7_3728_mhz():
-    # REFERENCE sec 2: 20 ms = 1:64 PR 2303; 5 ms = 1:8 PR 4607; 1 s = 1:256 PR 28799
-    fcy = 7_372_800
-    for pr, prescale, seconds in ((2303, 64, 0.020), (4607, 8, 0.005), (28799, 256, 1.0)):
-        assert (pr + 1) * prescale == round(seconds * fcy)
+@pytest.mark.parametrize("timer,pr,tcon,seconds", [
+    ("1", 2303, 0x8020, 0.020),     # T1 20 ms: 1:64
+    ("2", 4607, 0x8010, 0.005),     # T2 5 ms: 1:8
+    ("3", 28799, 0x8030, 1.0),      # T3 1 s: 1:256
+])
+def test_thesis_periods_at_7_3728_mhz(timer, pr, tcon, seconds):
+    # REFERENCE sec 2: the thesis's three timer set-ups, run on the model. Its flags must come
+    # exactly seconds x Fcy cycles apart (integer cycles: no tolerance), the first one a full
+    # period after TON, over three periods.
+    def setup(m):
+        m.sfr.write(f"PR{timer}", pr)
+        m.sfr.write(f"T{timer}CON", tcon)
+        m.sfr.set_field("IEC0", f"T{timer}IE", 1)
+    mcu = make_mcu(setup)
+    times = _flag_times(mcu, f"T{timer}")
+    period = round(seconds * mcu.fcy_hz)
+    assert mcu.fcy_hz == 7_372_800
+    mcu.run_until(3 * period + 20)
+    assert times == [period, 2 * period, 3 * period]
 
 
 def test_tmr_reads_the_count_at_the_current_cycle():

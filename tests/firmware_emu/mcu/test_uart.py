@@ -16,9 +16,25 @@ def _uart_mcu(brg=BRG_115200, sta=0x0400, n=1):
     return m
 
 
-def test_baud_rate_formula_gives_exact_thesis_rates():
-    for brg, baud in ((BRG_115200, 115200), (BRG_57600, 57600)):
-        assert FCY / (16 * (brg + 1)) == baud
+@pytest.mark.parametrize("brg,baud", [(BRG_115200, 115200), (BRG_57600, 57600)])
+def test_baud_rate_formula_gives_exact_thesis_rates(brg, baud):
+    # baud = Fcy / (16 (BRG + 1)) (DS70135 sec 17), measured on the model: back-to-back 8N1 frames
+    # start exactly 10 bit times = 10 Fcy / baud cycles apart (integer cycles: no tolerance), the
+    # wire says that baud, and bytes sent at it are received without a framing error.
+    m = _uart_mcu(brg=brg)
+    tx, rx = Wire("tx", FCY), Wire("rx", FCY)
+    frames = []
+    tx.connect(frames.append)
+    m.uart1.connect(tx=tx, rx=rx)
+    for b in b"UUU":
+        m.sfr.write("U1TXREG", b)
+    starts = [f.start_cycle for f in frames]
+    assert [b - a for a, b in zip(starts, starts[1:])] == [10 * FCY // baud] * 2
+    assert 10 * FCY % baud == 0 and {f.baud for f in frames} == {baud}
+    end = rx.send_bytes(100, b"\x00\xa5\xff", baud)
+    m.run_until(end + 10)
+    assert [m.sfr.read("U1RXREG") for _ in range(3)] == [0x00, 0xA5, 0xFF]
+    assert m.uart1.rx_framing_errors == 0
 
 
 def test_a_tx_byte_takes_10_x_16_x_brg_plus_1_cycles_back_to_back():
