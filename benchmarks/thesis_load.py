@@ -2,8 +2,11 @@
 benchmarks/bench_mcu.py and tests that check it stays correct.
 
 T1 50 Hz: 37-byte telemetry packet to UART1 at 115200; T2 200 Hz: starts a
-5-channel ADC scan; ADC 200 Hz: reads the 5 results; IC1 about 2 Hz anemometer edges captured on
-Timer3; T3 1 Hz; UART2 at 57600 carrying 4 Hz GPS bursts of 140 bytes (560 bytes/s), each byte
+5-channel ADC scan; ADC 200 Hz: reads the 5 results; T3 1 Hz (PR3 28799 at 1:256: the thesis's
+1 s timeout, its ISR counts seconds); IC1 about 2 Hz anemometer edges captured on the same,
+free-running Timer3 (the ISR takes each pulse period as the difference of two captures modulo
+PR3 + 1 ticks, so it never writes TMR3 and T3 keeps its 1 s match); UART2 at 57600 carrying 4 Hz
+GPS bursts of 140 bytes (560 bytes/s), each byte
 raising U2RX; PWM 50 Hz updating two duty cycles. Priorities: the thesis's table 4.2 order mapped
 onto 7 levels (REFERENCE.md sec 2). Cycle costs are plausible guesses for compiled C.
 
@@ -24,6 +27,7 @@ TX_VARIANTS = ("busy", "interrupt")
 TX_REFILL_BYTES = 4   # U1TX ISR: bytes written per interrupt (the 4-deep TX FIFO)
 GPS_BURST_BYTES = 140
 GPS_RATE_HZ = 4
+T3_PERIOD_TICKS = 28800   # PR3 + 1: TMR3 counts 0..28799 at 1:256, 1 s
 
 
 def build(seed=1, tx="busy"):
@@ -41,13 +45,14 @@ def build(seed=1, tx="busy"):
     radio.connect(lambda f: radio_bytes.__setitem__(0, radio_bytes[0] + 1))
     for ch, v in enumerate((2.5, 2.6, 2.4, 1.25, 2.52)):
         adc.attach(ch, lambda t, v=v: v + 0.01 * ((int(t * 1000) % 7) - 3))
-    acc = {"adc": 0, "gps": 0, "ic": 0, "t3": 0, "pwm": 0}
+    acc = {"adc": 0, "gps": 0, "ic": 0, "ic_periods": [], "t3": 0, "pwm": 0}
+    last_capture = [None]
     packet = bytes(range(37))
 
     def main():
         s.PR1 = 2303; s.T1CON = 0x8020              # 20 ms: 1:64
         s.PR2 = 4607; s.T2CON = 0x8010              # 5 ms: 1:8
-        s.PR3 = 28799; s.T3CON = 0x8030             # 1 s: 1:256
+        s.PR3 = T3_PERIOD_TICKS - 1; s.T3CON = 0x8030  # 1 s: 1:256
         s.U1BRG = 3; s.U1MODE = 0x8000                # 115200
         s.U1STA = 0x8400 if tx == "interrupt" else 0x0400   # UTXEN (+ UTXISEL = 1)
         s.U2BRG = 7; s.U2MODE = 0x8000                 # 57600
@@ -129,8 +134,11 @@ def build(seed=1, tx="busy"):
 
     def ic1_isr():
         bit.IC1IF = 0
-        acc["ic"] += ic1.read()
-        s.TMR3 = 0
+        cap = ic1.read()
+        acc["ic"] += cap
+        if last_capture[0] is not None:            # TMR3 ticks (256 Tcy) since the previous edge
+            acc["ic_periods"].append((cap - last_capture[0]) % T3_PERIOD_TICKS)
+        last_capture[0] = cap
         yield 40
 
     def t3():

@@ -281,6 +281,35 @@ def test_interrupt_driven_telemetry_sends_every_packet_and_does_not_overrun_uart
         assert [b - a for a, b in zip(p, p[1:])] == [640] * 36
 
 
+@pytest.mark.parametrize("tx", ["busy", "interrupt"])
+def test_thesis_load_runs_every_source_at_the_rate_it_states(tx):
+    # benchmarks/thesis_load.py's docstring: T1 50 Hz, T2 200 Hz (each starting a scan, ADC
+    # 200 Hz), T3 1 Hz, IC1 at the anemometer's ~2 Hz capturing a free-running TMR3, PWM 50 Hz.
+    # Counts over 2.012 s (the timers start a few cycles after reset, when main sets them up, so
+    # T2's 402nd match at 2.010 s is in) are exact: the timers are integer-cycle exact. The ADC
+    # may have its last scan still running, and PWM's count depends on its period's phase: +-1.
+    from thesis_load import T3_PERIOD_TICKS, build
+    mcu, acc, _ = build(tx=tx)
+    mcu.power_on()
+    mcu.run_for(2.012)
+    st = mcu.stats().sources
+    assert st["T1"].count == 100 and st["T2"].count == 402
+    assert st["T3"].count == 2 and acc["t3"] == 2           # 1 s, 2 s: IC1 no longer resets TMR3
+    assert abs(st["ADC"].count - 402) <= 1 and abs(st["PWM"].count - 100) <= 1
+    # the anemometer's edges (thesis_load.anemometer): at 0.1 s, then periods 0.5 + 0.05 (j - 5) / 5
+    fcy, t, edges, k = mcu.fcy_hz, 0.1, [], 0
+    while t < 2.012:
+        edges.append(round(t * fcy))
+        t += 0.5 + 0.05 * (((k * 7919 + 1) % 11) - 5) / 5
+        k += 1
+    assert st["IC1"].count == len(edges)
+    # each measured period is the true one in TMR3 ticks (256 Tcy), within the 1-tick quantisation
+    # of two captures
+    true = [(b - a) / 256 for a, b in zip(edges, edges[1:])]
+    assert len(acc["ic_periods"]) == len(true) and T3_PERIOD_TICKS == 28800
+    assert all(abs(m - p) <= 1 for m, p in zip(acc["ic_periods"], true)), (acc["ic_periods"], true)
+
+
 # -- random firmware (tests/firmware_emu/mcu/random_firmware.py) -------------------------------------
 @pytest.mark.parametrize("seed", range(16))
 def test_random_firmware_sees_the_same_with_events_that_do_nothing(seed):
