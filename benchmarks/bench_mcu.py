@@ -7,8 +7,9 @@ with the spread), real-time factor (also per CPU second of this process), schedu
 second and the run's interrupt statistics. Then the cost of tracing (on/off, same process) and a cProfile summary.
 The machine is shared (2 cores): figures are noisy; ratios measured in one process are steadier.
 Usage: python benchmarks/bench_mcu.py [virtual_seconds] [--no-profile] [--tx=busy|interrupt|both]
-       [--repeat=N]
+       [--repeat=N]      (bad arguments: a usage line and the problem, exit 2)
 """
+import argparse
 import cProfile
 import io
 import os
@@ -36,11 +37,35 @@ def run(virtual_s, tx, trace_path=None):
     return mcu, wall, radio, tracer
 
 
-def option(name, default):
-    for a in sys.argv[1:]:
-        if a.startswith(f"--{name}="):
-            return a.split("=", 1)[1]
-    return default
+def _positive_float(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"virtual_seconds must be a number of seconds, got {text!r}") from None
+    if not v > 0 or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"virtual_seconds must be positive and finite, got {text!r}")
+    return v
+
+
+def _positive_int(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--repeat must be a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"--repeat must be at least 1, got {v}")
+    return v
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(prog="benchmarks/bench_mcu.py",
+                                description="Real-time factor of the MCU model under the thesis's interrupt load.")
+    p.add_argument("virtual_seconds", nargs="?", type=_positive_float, default=60.0,
+                   help="virtual seconds per run (default 60)")
+    p.add_argument("--no-profile", action="store_true", help="skip the cProfile summary")
+    p.add_argument("--tx", choices=(*TX_VARIANTS, "both"), default="both", help="telemetry variant(s)")
+    p.add_argument("--repeat", type=_positive_int, default=3, help="runs per variant; the best is kept (default 3)")
+    return p.parse_args(argv)
 
 
 def report(tx, virtual_s, repeat):
@@ -70,12 +95,10 @@ def report(tx, virtual_s, repeat):
     return best
 
 
-def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    virtual_s = float(args[0]) if args else 60.0
-    which = option("tx", "both")
-    repeat = int(option("repeat", "3"))
-    variants = TX_VARIANTS if which == "both" else (which,)
+def main(argv=None):
+    args = parse_args(argv)
+    virtual_s, repeat = args.virtual_seconds, args.repeat
+    variants = TX_VARIANTS if args.tx == "both" else (args.tx,)
     best = {tx: report(tx, virtual_s, repeat) for tx in variants}
     if len(best) == 2:
         print(f"interrupt / busy     {best['interrupt'] / best['busy']:.2f}x wall time")
@@ -92,7 +115,7 @@ def main():
             size = os.path.getsize(path)
     print(f"trace on / off       {min(ons) / min(offs):.2f}x wall time (tx={tx}; {tracer.records / 3:.0f} "
           f"records, {size / 3 / 1024:.0f} KiB per virtual s)")
-    if "--no-profile" not in sys.argv:
+    if not args.no_profile:
         for tx in variants:
             prof = cProfile.Profile()
             mcu2, _, _ = build(tx=tx)

@@ -15,6 +15,7 @@ factor (docs/mcu.md, Performance). Each is measured on a minimal MCU doing only 
   register read  `sfr.read("U2STA")` (UART status computed at the current cycle)
 Usage: python benchmarks/bench_mcu_ops.py
 """
+import argparse
 import os
 import sys
 import time
@@ -145,7 +146,9 @@ def sfr_ops():
     return out
 
 
-def main():
+def main(argv=None):
+    argparse.ArgumentParser(prog="benchmarks/bench_mcu_ops.py",
+                            description="CPU time of one MCU-model operation (takes no arguments).").parse_args(argv)
     print("MCU model, CPU time per operation (best of 5; shared machine: +-10 %)")
     for name, fn in (("isr", isr), ("adc conversion", adc_conversion), ("tx byte, busy", tx_byte_busy),
                      ("rx byte", rx_byte)):

@@ -9,6 +9,7 @@ radio bytes and accumulated firmware readings (same behaviour).
 Usage: python benchmarks/bench_mcu_vs_rev.py [REV[,REV...]] [virtual_seconds] [repeat]
        (default REV: 427f4bc, the model before the speed work of docs/mcu.md, Performance)
 """
+import argparse
 import io
 import os
 import subprocess
@@ -50,11 +51,30 @@ def run(tl, tx, virtual_s):
     return cpu, (mcu.stats().to_dict(), dict(acc), radio[0], mcu.uart2.rx_overruns)
 
 
-def main():
-    args = sys.argv[1:]
-    revs = (args[0] if args else "427f4bc").split(",")
-    virtual_s = float(args[1]) if len(args) > 1 else 5.0
-    repeat = int(args[2]) if len(args) > 2 else 5
+def _number(kind, minimum):
+    def parse(text):
+        try:
+            v = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a {kind.__name__}, got {text!r}") from None
+        if not minimum <= v < float("inf"):
+            raise argparse.ArgumentTypeError(f"must be at least {minimum} and finite, got {text!r}")
+        return v
+    return parse
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="benchmarks/bench_mcu_vs_rev.py",
+                                description="Speed of firmware_emu/mcu against earlier git revisions of it.")
+    p.add_argument("revs", nargs="?", default="427f4bc", help="REV[,REV...] (default 427f4bc)")
+    p.add_argument("virtual_seconds", nargs="?", type=_number(float, 1e-3), default=5.0,
+                   help="virtual seconds per run (default 5)")
+    p.add_argument("repeat", nargs="?", type=_number(int, 1), default=5, help="alternated runs (default 5)")
+    args = p.parse_args(argv)
+    revs = [r for r in args.revs.split(",") if r]
+    if not revs:
+        p.error(f"no revision in {args.revs!r}")
+    virtual_s, repeat = args.virtual_seconds, args.repeat
     with tempfile.TemporaryDirectory() as d:
         sys.path.insert(0, d)
         loads = {}
