@@ -3,8 +3,11 @@
 Scopes: `cpu.ipl`; `irq.<SRC>.flag` and `irq.<SRC>.in_service`; `sig.*` for pins and buses
 (`sig.PWM1H`, `sig.SCL`, `sig.SDA`, `sig.RB3`, `sig.IC1`); `uart1.tx` (byte) and `uart1.tx_busy`,
 `uart1.rx` (byte | 0x100 on a framing error). Time: unit="ns" stamps each change at
-round(cycle x 1e9 / Fcy) ns (timescale 1 ns); unit="cycle" stamps it at the cycle number, with
-timescale 1 ns declared and the header comment saying 1 unit = 1 Tcy.
+round(cycle x 1e9 / Fcy) ns (timescale 1 ns: exact to 0.5 ns; the default, and the one to use
+when times matter). unit="cycle" stamps it at the cycle number; VCD only knows timescales of
+1/10/100 s..fs and Tcy (135.634 ns at 7.3728 MHz) is none of them, so the file still declares
+`$timescale 1 ns`, and its header comment, ahead of the timescale, opens with "TIME UNIT = 1
+INSTRUCTION CYCLE ... NOT 1 ns" (GTKWave's "ns" axis then reads as cycles).
 
 A trace that is truncated or corrupt raises reader.TraceFormatError (one line); so does a value
 its VCD variable cannot hold (IPL > 7, a pin level other than 0/1, a UART word > 0x1FF), which
@@ -46,8 +49,15 @@ def export_vcd(trace_path, vcd_path, unit="ns"):
         raise ValueError(f"export_vcd: unit must be 'ns' or 'cycle', got {unit!r}")
     fcy = read_header(trace_path)["fcy_hz"]
     kinds = _vars_of(trace_path)     # one full pass first: a corrupt file fails before the VCD is opened
-    comment = (f"dsPIC30F4011 model trace; Fcy = {fcy} Hz (Tcy = {1e9 / fcy:.3f} ns); "
-               + ("time unit = 1 ns" if unit == "ns" else "time unit = 1 instruction cycle (Tcy), not 1 ns"))
+    tcy = f"Tcy = {1e9 / fcy:.3f} ns"
+    if unit == "ns":
+        comment = (f"dsPIC30F4011 model trace; Fcy = {fcy} Hz ({tcy}); time unit = 1 ns "
+                   f"(each change at round(cycle x 1e9 / Fcy), within 0.5 ns)")
+    else:
+        # VCD can only declare 1/10/100 s..fs; Tcy is none of them, so say it first and loudly
+        comment = (f"TIME UNIT = 1 INSTRUCTION CYCLE (Tcy = {1e9 / fcy:.3f} ns), NOT 1 ns: the "
+                   f"$timescale 1 ns below is a placeholder VCD requires; read every ns as one "
+                   f"cycle. dsPIC30F4011 model trace; Fcy = {fcy} Hz")
     if unit == "ns":
         def ts(c):
             return round(c * 1e9 / fcy)
@@ -91,7 +101,8 @@ def main(argv=None):
     p.add_argument("trace", help="binary trace file written by mcu.trace_to()")
     p.add_argument("vcd", help="VCD file to write")
     p.add_argument("--unit", choices=("ns", "cycle"), default="ns",
-                   help="time axis: nanoseconds (default) or instruction cycles (declared as 1 ns, see header)")
+                   help="time axis: nanoseconds (default) or instruction cycles (the VCD still declares "
+                        "$timescale 1 ns; its header comment says 1 unit = 1 Tcy)")
     args = p.parse_args(argv)
     try:
         export_vcd(args.trace, args.vcd, unit=args.unit)

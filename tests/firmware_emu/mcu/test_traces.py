@@ -71,7 +71,12 @@ def test_vcd_export_has_scopes_per_source_and_states_the_timescale(tmp_path):
     # T1's flag rises at cycle 2000 = 271267 ns
     assert "#271267" in text
     export_vcd(trc, str(tmp_path / "c.vcd"), unit="cycle")
-    assert "#2000" in open(tmp_path / "c.vcd").read()
+    text = open(tmp_path / "c.vcd").read()
+    assert "#2000" in text
+    # cycle mode: VCD cannot declare one Tcy (135.634 ns), so the 1 ns it declares is flagged in
+    # the header, before the timescale, as cycles
+    note = text.index("TIME UNIT = 1 INSTRUCTION CYCLE (Tcy = 135.634 ns), NOT 1 ns")
+    assert note < text.index("$timescale 1 ns $end")
 
 
 def test_vcd_has_pwm_i2c_uart_and_gpio_signals(tmp_path):
