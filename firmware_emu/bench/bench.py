@@ -186,6 +186,8 @@ class Bench:
                                  self.feed, self.board.thrust_n)
         self.lockstep.recorders.append(self.errors.record)
         self.services: list[Callable[[int], None]] = []     # run at every pacer slice (I/O)
+        if self.gps_port is not None:      # a live receiver is read at every slice, in any paced mode
+            self.services.append(self.gps_port.service)
         self._next_slice = self.slice_cycles
         self.started = False
         self.closed = False

@@ -89,9 +89,7 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
                       make_board=make_board)
     ground = PtyGround(bench)
     pacer = Pacer(speed=speed, slice_s=slice_s, wait=ground.wait)
-    bench.services.append(ground.service)
-    if bench.gps_port is not None:
-        bench.services.append(bench.gps_port.service)
+    bench.services.append(ground.service)     # (the --gps port's service is the bench's own)
     stopping = []
 
     def stop(*_):

@@ -2,13 +2,17 @@
 the plant over a pty, taps that other tools read, hardware-in-the-loop GPS replay, faults, and
 the command line's errors."""
 import json
+import os
 import subprocess
 import sys
+import threading
+import tty
 
 import pytest
 from pyubx2 import UBXReader
 
 from firmware_emu.cli import main
+from firmware_emu.bench.hil_gps import ubx_epochs
 from firmware_emu.bench.summary import without_wall
 from protocol import link
 
@@ -90,6 +94,44 @@ def test_a_recorded_gps_stream_replays_into_uart2(tmp_path):
     assert d2["gps"] == d["gps"][:len(d2["gps"])]
     assert s["links"]["gps"]["firmware"]["bad"] == 0
     assert s["links"]["radio-down"]["peer"]["messages"].get("GPS", 0) >= 15
+
+
+def test_a_live_receiver_on_a_pty_feeds_uart2_in_a_realtime_run(tmp_path):
+    """--gps PORT in `run --realtime`: the bench reads the port at every pacer slice. The
+    'receiver' is a thread writing a recorded stream's epochs into a pty's master, one every
+    50 ms (about 3 kB/s, half of 57600 baud), cycling through the log."""
+    _, rec = _run(tmp_path, "record", "--set", "gps.time_to_first_fix_s=1")
+    epochs = [b for _, b in ubx_epochs(rec["gps"])]
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    os.set_blocking(master, False)
+    stop = threading.Event()
+
+    def receiver():
+        i = 0
+        while not stop.wait(0.05):
+            try:
+                os.write(master, epochs[i % len(epochs)])
+            except BlockingIOError:     # nobody reads the slave: a real line loses the bytes
+                pass
+            i += 1
+    feeder = threading.Thread(target=receiver, daemon=True)
+    feeder.start()
+    try:
+        s, d = _run(tmp_path, "live", "--realtime", "--gps", os.ttyname(slave), duration="2")
+    finally:
+        stop.set()
+        feeder.join(timeout=5)
+        os.close(master)
+        os.close(slave)
+    src = s["gps_source"]
+    assert src["kind"] == "serial" and src["bytes_in"] > 0, src
+    # what UART2 received is the receiver's bytes unchanged, in order (the first epochs written
+    # before the bench opened the port are flushed by the open, as on a real port)
+    assert d["gps"] and d["gps"] in b"".join(epochs) * 60
+    assert s["links"]["gps"]["monitor"]["good"] > 0 and s["links"]["gps"]["monitor"]["bad"] == 0
+    assert s["links"]["gps"]["firmware"]["good"] > 0 and s["links"]["gps"]["firmware"]["bad"] == 0
+    assert s["links"]["radio-down"]["peer"]["messages"].get("GPS", 0) > 0, "forwarded to the ground"
 
 
 def test_radio_bit_errors_are_counted_and_never_acted_on(tmp_path):
