@@ -7,22 +7,22 @@
                     [--vcd FILE] [--plant inprocess|pty] [--gps PORT|FILE] [--set ...]
     airship-emu scenarios
 
-A bad scenario or argument prints `error: <field>: <problem>` on stderr and exits 2.
+A bad scenario or argument prints `error: <field>: <problem>` on stderr and exits 2. Ctrl-C
+during a run stops it and still writes its outputs (exit 0); before the run has begun (while it
+is being built) it prints one line and exits 130, the shell's code for SIGINT.
 """
 from __future__ import annotations
 
 import argparse
 import sys
 
-from plant.config import ScenarioError
-
-from .bench.peers.registry import peer_names
-from .bench.taps import STREAMS, parse_tap_args
+# nothing heavy at import: a Ctrl-C while numpy and the bench load must reach main's handler
 
 __all__ = ["main"]
 
 
 def _common(p: argparse.ArgumentParser) -> None:
+    from .bench.taps import STREAMS
     p.add_argument("--scenario", required=True, help="a built-in scenario (airship-emu scenarios) or a TOML file")
     p.add_argument("--duration", type=float, help="virtual seconds (run: default the scenario's "
                    "duration_s; serve: default until stopped)")
@@ -41,6 +41,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .bench.peers.registry import peer_names
     ap = argparse.ArgumentParser(prog="airship-emu", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="fly a scenario in one process (fast, or --realtime)")
@@ -60,6 +61,22 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:       # the run's own handler (stop_signals.py) was not in place yet
+        print("airship-emu: interrupted before the run began", file=sys.stderr)
+        # CPython 3.11 marks a KeyboardInterrupt that passed through an exec() of a string (scipy
+        # runs one while it loads) as unhandled and, under `python -m`, exits by SIGINT (-2)
+        # although we caught it; an exec that ends cleanly clears that mark (pythonrun.c
+        # run_eval_code_obj), so the exit status is the 130 returned here
+        exec("None")
+        return 130
+
+
+def _main(argv) -> int:
+    from plant.config import ScenarioError
+
+    from .bench.taps import parse_tap_args
     args = _parser().parse_args(argv)
     if args.command == "scenarios":
         from .bench.scenario import load_scenario, named_scenarios

@@ -140,8 +140,10 @@ class PtyPlant:
                str(scenario.path), "--seed", str(scenario.seed), "--step", repr(step_s)]
         for o in scenario.overrides:
             cmd += ["--set", o]
+        # its own session: a terminal's Ctrl-C (to the foreground process group) stops the
+        # bench, which then steps no more and hangs up; the plant must not die under it first
         self.proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE)
+                                     stderr=subprocess.PIPE, start_new_session=True)
         self.fd = None
         try:
             line = self._first_line(timeout_s)
@@ -174,6 +176,8 @@ class PtyPlant:
         if self.fd is not None:
             os.close(self.fd)       # the server sees the hang-up and exits
             self.fd = None
+        elif self.proc.poll() is None:
+            self.proc.terminate()   # never connected (a failed or interrupted start): no hang-up to see
         if self.proc.poll() is None:
             try:
                 self.proc.wait(timeout=5)

@@ -20,7 +20,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import signal
+import sys
 
 from plant.config import ScenarioError
 
@@ -30,6 +30,7 @@ from .pacer import Pacer, WallClock
 from .peers.registry import make_peer, resolve_peer_name
 from .truth_record import TruthRecord
 from .scenario import load_scenario
+from .stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
            "FLIGHT_LOG"]
@@ -94,31 +95,31 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
     truth = TruthRecord(bench.errors.references)
     bench.lockstep.recorders.append(truth.record)
     pacer = Pacer(speed=speed) if realtime else None
-    # Ctrl-C stops the run at the next slice and still writes the summary of what ran
-    stopping = []
-    try:
-        old = signal.signal(signal.SIGINT, lambda *_: stopping.append(1))
-    except ValueError:          # not the main thread: no Ctrl-C handling
-        old = None
-    clock = WallClock()
-    try:
-        t0 = clock.now_s()
-        bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
-        wall_s = clock.now_s() - t0
-        summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
-        summary["interrupted"] = bool(stopping)
-    finally:
-        bench.close()
-        if log is not None:
-            if bench.peer is not None and hasattr(bench.peer, "core"):
-                bench.peer.core.stop_logging()
-            log.close()
-        if old is not None:
-            signal.signal(signal.SIGINT, old)
-    if out_dir:
-        summary["outputs"] = write_outputs(out_dir, truth, with_log=log is not None, plots=plots,
-                                           title=scenario.name)
-        write_summary(summary, out_dir)
+    # Ctrl-C from here on stops the run at the next slice and still writes the outputs of what
+    # ran (a second one while they are written is ignored: they would be left half-written);
+    # before here it is a KeyboardInterrupt, one line and exit 130 from the command line
+    with stop_on_signals([]) as stopping:
+        if not quiet:       # on stderr, so stdout stays the summary; a script can wait for it
+            mode = f"real time, speed {speed:g}" if realtime else "fast"
+            print(f"running {scenario.duration_s:g} s of virtual time ({mode}); Ctrl-C stops the run",
+                  file=sys.stderr, flush=True)
+        clock = WallClock()
+        try:
+            t0 = clock.now_s()
+            bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            wall_s = clock.now_s() - t0
+            summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
+            summary["interrupted"] = bool(stopping)
+        finally:
+            bench.close()
+            if log is not None:
+                if bench.peer is not None and hasattr(bench.peer, "core"):
+                    bench.peer.core.stop_logging()
+                log.close()
+        if out_dir:
+            summary["outputs"] = write_outputs(out_dir, truth, with_log=log is not None, plots=plots,
+                                               title=scenario.name)
+            write_summary(summary, out_dir)
     if not quiet:
         print(format_summary(summary))
         if out_dir:

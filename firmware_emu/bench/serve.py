@@ -28,6 +28,7 @@ from .pacer import Pacer, WallClock
 from .pty_port import PtyPort
 from .run import configuration_errors, write_summary
 from .scenario import load_scenario
+from .stop_signals import stop_on_signals
 
 __all__ = ["serve_scenario", "PtyGround"]
 
@@ -90,24 +91,18 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
     ground = PtyGround(bench)
     pacer = Pacer(speed=speed, slice_s=slice_s, wait=ground.wait)
     bench.services.append(ground.service)     # (the --gps port's service is the bench's own)
-    stopping = []
-
-    def stop(*_):
-        stopping.append(1)
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
-    clock = WallClock()
-    try:
-        stdout.write(json.dumps(ground.paths()) + "\n")
-        stdout.flush()
-        t0 = clock.now_s()
-        bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
-        summary = bench.summary(clock.now_s() - t0, "serve", pacer)
-        summary["ptys"] = ground.stats()
-    finally:
-        bench.close()
-        ground.close()
-        for s, h in old.items():
-            signal.signal(s, h)
+    with stop_on_signals([], (signal.SIGINT, signal.SIGTERM)) as stopping:
+        clock = WallClock()
+        try:
+            stdout.write(json.dumps(ground.paths()) + "\n")
+            stdout.flush()
+            t0 = clock.now_s()
+            bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            summary = bench.summary(clock.now_s() - t0, "serve", pacer)
+            summary["ptys"] = ground.stats()
+        finally:
+            bench.close()
+            ground.close()
     if out_dir:
         write_summary(summary, out_dir)
     return summary

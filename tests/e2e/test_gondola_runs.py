@@ -3,9 +3,11 @@ the plant over a pty, taps that other tools read, hardware-in-the-loop GPS repla
 the command line's errors."""
 import json
 import os
+import signal
 import subprocess
 import sys
 import threading
+import time
 import tty
 
 import pytest
@@ -181,17 +183,44 @@ def test_a_realtime_run_gives_the_bytes_of_a_fast_run(tmp_path):
     assert s2["wall_s"] >= 2.0 / 3.0 * 0.95, "it waited for the wall clock (5 % for timer slack)"
 
 
-def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path):
-    import signal
-    import time
+@pytest.mark.parametrize("plant", ["inprocess", "pty"])
+def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path, plant):
+    """As a terminal's Ctrl-C: SIGINT to the whole process group, once the run has said it is
+    running (its stderr line), however long the start-up took."""
     p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario", "checkout",
-                          "--duration", "600", "--out", str(tmp_path), "--quiet"], stderr=subprocess.PIPE)
-    time.sleep(3.0)                 # a wall-clock pause of the test, not of the emulator
-    p.send_signal(signal.SIGINT)
-    assert p.wait(timeout=30) == 0, p.stderr.read()
-    p.stderr.close()
+                          "--duration", "600", "--out", str(tmp_path), "--plant", plant],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    try:
+        ready = p.stderr.readline()         # blocks until the run has begun (or the process ended)
+        assert "running 600 s of virtual time (fast); Ctrl-C stops the run" in ready, ready
+        time.sleep(0.5)     # into the run; how far it got does not matter (any 0 <= t < 600 s)
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 0, err
+    assert err == "", "no traceback, nothing but the readiness line"
+    assert "checkout:" in out and "simulated" in out, "the terminal summary was printed"
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert s["interrupted"] is True and 0 < s["simulated_s"] < 600
+    assert s["interrupted"] is True and 0 <= s["simulated_s"] < 600
+    assert s["plant"]["driver"] == plant
+
+
+def test_ctrl_c_before_the_run_has_begun_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
+    # the KeyboardInterrupt a Ctrl-C raises while the bench is still being built (or numpy is
+    # still loading): no handler of the run's is in place yet
+    import firmware_emu.bench.run as run_module
+
+    def interrupted_build(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(run_module, "Bench", interrupted_build)
+    assert main(["run", "--scenario", "checkout", "--out", str(tmp_path / "o")]) == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["airship-emu: interrupted before the run began"]
+    assert not (tmp_path / "o" / "summary.json").exists()
 
 
 def test_an_artificially_slow_isr_overruns_uart2_and_the_summary_counts_it(tmp_path):

@@ -133,6 +133,17 @@ def test_pty_plant_gives_the_in_process_trajectory_and_the_server_exits_on_hangu
     assert remote.proc.returncode == 0
 
 
+def test_the_pty_plant_runs_in_its_own_process_group_so_a_terminal_ctrl_c_spares_it():
+    # a terminal's Ctrl-C signals its foreground process group: the plant must not die under a
+    # run that is still stepping it (the bench stops, then hangs up the link)
+    remote = PtyPlant(load_scenario("checkout"), 0.02)
+    try:
+        assert os.getpgid(remote.proc.pid) == remote.proc.pid != os.getpgrp()
+    finally:
+        remote.close()
+    assert remote.proc.returncode == 0
+
+
 def test_a_plant_started_on_another_scenario_is_refused(tmp_path):
     s = load_scenario("checkout")
     proc = subprocess.Popen([sys.executable, "-m", "plant", "serve", "--scenario", str(s.path)],
