@@ -199,7 +199,7 @@ class Bench:
         self.started = True
         if self.vcd is not None:
             self._trace_path = self.vcd + ".mcutrace"
-            self.mcu.trace_to(self._trace_path)
+            self.mcu.trace_to(self._trace_path, pwm_edges=True)     # the ESC pulses too
         self.lockstep.start()            # truth for [0, step] before anything can ask
         self.faults.start(self.mcu.sched, self.fcy_hz, self.board)
         if self.gps_replay is not None:

@@ -209,3 +209,29 @@ def test_the_vcd_holds_the_mcu_waveforms(tmp_path):
     b.close()
     text = vcd.read_text()
     assert "$timescale" in text and "T1" in text and "uart1" in text
+
+
+def test_the_vcd_has_the_esc_pulses(tmp_path):
+    vcd = tmp_path / "run.vcd"
+    b = Bench(load_scenario("checkout"), vcd=str(vcd))       # the gondola's firmware drives the PWM
+    b.run(0.1)
+    b.close()
+    text = vcd.read_text()
+    # the ESC pulses (PWM1H, PWM2H): one a frame of 20 ms (50 Hz, thesis 4.1.3), 1-2 ms high
+    # (an RC ESC's pulse); times in ns, so the frame is exact to the 1 ns rounding
+    names, edges, t = {}, {}, None
+    for line in text.splitlines():
+        if line.startswith("$var"):
+            f = line.split()
+            names[f[3]] = f[4]
+        elif line.startswith("#"):
+            t = int(line[1:])
+        elif line[:1] in "01" and names.get(line[1:]) in ("PWM1H", "PWM2H"):
+            edges.setdefault(names[line[1:]], []).append((t, line[0]))
+    assert set(edges) == {"PWM1H", "PWM2H"}
+    for pin, changes in edges.items():
+        rises = [t for t, v in changes if v == "1"]
+        falls = [t for t, v in changes if v == "0" and t > rises[0]]
+        assert len(rises) == 5, (pin, rises)            # 0.1 s of 20 ms frames
+        assert all(abs(b - a - 20_000_000) <= 1 for a, b in zip(rises, rises[1:])), (pin, rises)
+        assert all(1_000_000 <= f - r <= 2_000_000 for r, f in zip(rises, falls)), (pin, rises, falls)
