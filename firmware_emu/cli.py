@@ -9,7 +9,9 @@
 
 A bad scenario or argument prints `error: <field>: <problem>` on stderr and exits 2. Ctrl-C
 during a run stops it and still writes its outputs (exit 0); before the run has begun (while it
-is being built) it prints one line and exits 130, the shell's code for SIGINT.
+is being built) it prints one line and exits 130, the shell's code for SIGINT. A plant that will
+not start or dies mid-run (--plant pty) prints `error: plant ...` and exits 1, after the outputs
+of what ran.
 """
 from __future__ import annotations
 
@@ -76,6 +78,7 @@ def main(argv=None) -> int:
 def _main(argv) -> int:
     from plant.config import ScenarioError
 
+    from .bench.plant_driver import PlantLinkError
     from .bench.taps import parse_tap_args
     args = _parser().parse_args(argv)
     if args.command == "scenarios":
@@ -110,6 +113,9 @@ def _main(argv) -> int:
     except OSError as e:
         print(f"error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
         return 2
+    except PlantLinkError as e:     # the plant would not start, or went away mid-run (the
+        print(f"error: {e}", file=sys.stderr)      # outputs of what ran are written by then)
+        return 1
     return 0
 
 

@@ -170,7 +170,15 @@ class PtyPlant:
         return line
 
     def step(self, t_target_s: float, motor1_n: float, motor2_n: float):
-        return self.client.step(t_target_s, motor1_n, motor2_n)
+        try:
+            return self.client.step(t_target_s, motor1_n, motor2_n)
+        except PlantLinkError as e:
+            try:
+                rc = self.proc.wait(timeout=1.0)     # a dead server explains a broken link
+            except subprocess.TimeoutExpired:
+                raise e from None
+            how = f"was killed by signal {-rc}" if rc < 0 else f"exited with status {rc}"
+            raise PlantLinkError(f"{e} (python -m plant serve {how})") from None
 
     def close(self) -> None:
         if self.fd is not None:

@@ -28,6 +28,7 @@ from .bench import Bench
 from .hil_gps import gps_source_kind
 from .pacer import Pacer, WallClock
 from .peers.registry import make_peer, resolve_peer_name
+from .plant_driver import PlantLinkError
 from .truth_record import TruthRecord
 from .scenario import load_scenario
 from .stop_signals import stop_on_signals
@@ -69,7 +70,10 @@ def _json_default(v):
 def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=(), out_dir="out",
                  realtime=False, speed=1.0, taps=None, vcd=None, plant="inprocess", peer="auto",
                  gps=None, make_board=None, quiet=False, plots=True) -> dict:
-    """Build, run and summarise; returns the summary (also written to out_dir/summary.json)."""
+    """Build, run and summarise; returns the summary (also written to out_dir/summary.json).
+    A plant link that fails mid-run (`--plant pty`, the plant process died) ends the run: the
+    outputs of what ran are written, with the summary's "error", then the PlantLinkError is
+    raised."""
     scenario = load_scenario(scenario_name, overrides, duration_s=duration_s, seed=seed)
     if gps is not None and gps_source_kind(gps) == "port" and not realtime:
         raise ScenarioError(f"--gps {gps}: a live receiver needs --realtime (virtual time would "
@@ -104,12 +108,18 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             print(f"running {scenario.duration_s:g} s of virtual time ({mode}); Ctrl-C stops the run",
                   file=sys.stderr, flush=True)
         clock = WallClock()
+        failure = None
         try:
             t0 = clock.now_s()
-            bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            try:
+                bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            except PlantLinkError as e:     # the plant went away: what ran is still worth writing
+                failure = e
             wall_s = clock.now_s() - t0
             summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
             summary["interrupted"] = bool(stopping)
+            if failure is not None:
+                summary["error"] = str(failure)
         finally:
             bench.close()
             if log is not None:
@@ -126,6 +136,8 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             print(f"  written to {out_dir}/: {', '.join(summary['outputs']['files'])}"
                   + (f" and {len(summary['outputs']['plots'])} plots in plots/"
                      if summary["outputs"]["plots"] else ""))
+    if failure is not None:
+        raise failure           # after the outputs: the command line's one `error:` line, exit 1
     return summary
 
 

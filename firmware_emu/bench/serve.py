@@ -25,6 +25,7 @@ import sys
 from .bench import Bench
 from .line import LineReceiver, LineSender
 from .pacer import Pacer, WallClock
+from .plant_driver import PlantLinkError
 from .pty_port import PtyPort
 from .run import configuration_errors, write_summary
 from .scenario import load_scenario
@@ -97,12 +98,20 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
             stdout.write(json.dumps(ground.paths()) + "\n")
             stdout.flush()
             t0 = clock.now_s()
-            bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            failure = None
+            try:
+                bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            except PlantLinkError as e:     # the plant went away: summarise what ran, then say so
+                failure = e
             summary = bench.summary(clock.now_s() - t0, "serve", pacer)
             summary["ptys"] = ground.stats()
+            if failure is not None:
+                summary["error"] = str(failure)
         finally:
             bench.close()
             ground.close()
     if out_dir:
         write_summary(summary, out_dir)
+    if failure is not None:
+        raise failure
     return summary

@@ -223,6 +223,32 @@ def test_ctrl_c_before_the_run_has_begun_prints_one_line_and_exits_130(tmp_path,
     assert not (tmp_path / "o" / "summary.json").exists()
 
 
+def test_a_plant_that_dies_mid_run_gives_one_error_line_exit_1_and_the_summary_of_what_ran(tmp_path):
+    p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario", "checkout",
+                          "--duration", "600", "--out", str(tmp_path), "--plant", "pty"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        ready = p.stderr.readline()         # the plant server is up and being stepped
+        assert "Ctrl-C stops the run" in ready, ready
+        with open(f"/proc/{p.pid}/task/{p.pid}/children") as f:
+            (plant_pid,) = [int(c) for c in f.read().split()]     # the only child: the server
+        os.kill(plant_pid, signal.SIGKILL)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 1, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: plant link: "), err       # no traceback
+    assert lines[0].endswith("(python -m plant serve was killed by signal 9)"), err
+    assert "checkout:" in out, "the terminal summary was printed"
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["error"] == lines[0][len("error: "):]
+    assert 0 <= s["simulated_s"] < 600 and s["interrupted"] is False      # however far it got
+    assert (tmp_path / "truth.csv").exists()
+
+
 def test_an_artificially_slow_isr_overruns_uart2_and_the_summary_counts_it(tmp_path):
     # T1 (priority 3) made 20000 cycles (2.7 ms) slower holds off U2RX (priority 2) for longer
     # than UART2's 4-word FIFO + shift register last at 57600 (5 x 1280 cycles): bytes are lost
