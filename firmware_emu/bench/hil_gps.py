@@ -7,7 +7,8 @@ frame that carries a time of week (every NAV message: iTOW, the payload's first 
 epoch; each epoch is sent back to back at 57600 at `start_s + (iTOW - first iTOW) / 1000` s of
 virtual time, or when the previous epoch's last stop bit has gone if that is later; frames
 without an iTOW ride with the epoch before them. A log without any NAV frame is sent back to
-back from `start_s`. At the end of the file the line falls silent.
+back from `start_s`. At the end of the file the line falls silent. A file without a single UBX
+frame (empty, or not a UBX log) is refused.
 
 Serial (`SerialGps`): a pyserial port (any `serial_for_url` URL or device) at 57600, serviced in
 real time: bytes read from it enter the gps line at the current virtual time; bytes the
@@ -29,8 +30,14 @@ NAV_CLASS = 0x01
 
 
 def gps_source_kind(spec: str) -> str:
-    """'file' if `spec` is a regular file, else 'port' (a device path or a pyserial URL)."""
-    return "file" if pathlib.Path(spec).is_file() else "port"
+    """'file' if `spec` is a regular file, else 'port' (a device path or a pyserial URL);
+    ValueError for a path that does not exist (a URL, `scheme://...`, is left to pyserial)."""
+    path = pathlib.Path(spec)
+    if path.is_file():
+        return "file"
+    if "://" not in spec and not path.exists():
+        raise ValueError(f"--gps {spec}: no such file or serial port")
+    return "port"
 
 
 def ubx_epochs(data: bytes) -> list[tuple[int | None, bytes]]:
@@ -68,7 +75,13 @@ class UbxReplay:
         self.sched = sched
         self.fcy_hz = fcy_hz
         self.sender = LineSender(wire, GPS_BAUD)
-        self.epochs = ubx_epochs(pathlib.Path(path).read_bytes())
+        data = pathlib.Path(path).read_bytes()
+        parser = ubx.UbxParser()
+        if not (parser.feed(data) + parser.finish()):   # not a UBX log: replaying it would
+            raise ValueError(f"--gps {path}: "              # feed the firmware noise, silently
+                             + ("the file is empty" if not data else
+                                f"no UBX frame in its {len(data)} bytes (not a u-blox binary log?)"))
+        self.epochs = ubx_epochs(data)
         first = next((e[0] for e in self.epochs if e[0] is not None), None)
         self._first_itow = first
         self.start_s = start_s

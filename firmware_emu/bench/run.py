@@ -75,7 +75,9 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
     outputs of what ran are written, with the summary's "error", then the PlantLinkError is
     raised."""
     scenario = load_scenario(scenario_name, overrides, duration_s=duration_s, seed=seed)
-    if gps is not None and gps_source_kind(gps) == "port" and not realtime:
+    with configuration_errors():
+        gps_kind = gps_source_kind(gps) if gps is not None else None     # (a missing file: refused)
+    if gps_kind == "port" and not realtime:
         raise ScenarioError(f"--gps {gps}: a live receiver needs --realtime (virtual time would "
                             "run ahead of it); give a UBX file to replay in fast mode")
     if out_dir:

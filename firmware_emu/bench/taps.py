@@ -12,6 +12,8 @@ Streams (docs/gondola.md "Taps"):
 """
 from __future__ import annotations
 
+import os
+
 from .line import LineReceiver
 
 __all__ = ["Tap", "STREAMS", "parse_tap_args"]
@@ -23,6 +25,7 @@ STREAMS = ("radio-down", "radio-down@gondola", "radio-up", "radio-up@ground", "g
 def parse_tap_args(items: list[str]) -> dict[str, str]:
     """['radio-down=out/down.bin', ...] -> {stream: path}; ValueError names a bad item."""
     out: dict[str, str] = {}
+    files: dict[str, str] = {}      # the file, however spelt -> the stream already writing it
     for item in items:
         stream, sep, path = item.partition("=")
         if not sep or not path:
@@ -31,6 +34,10 @@ def parse_tap_args(items: list[str]) -> dict[str, str]:
             raise ValueError(f"--tap {item!r}: unknown stream {stream!r} (streams: {', '.join(STREAMS)})")
         if stream in out:
             raise ValueError(f"--tap {stream}: given twice")
+        key = os.path.realpath(path)
+        if key in files:    # two streams' bytes interleaved in one file would be neither
+            raise ValueError(f"--tap {item!r}: {path} is already the file of --tap {files[key]}")
+        files[key] = stream
         out[stream] = path
     return out
 

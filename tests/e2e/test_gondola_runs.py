@@ -11,7 +11,7 @@ import time
 import tty
 
 import pytest
-from pyubx2 import UBXReader
+from pyubx2 import ERR_RAISE, UBXReader
 
 from firmware_emu.cli import main
 from firmware_emu.bench.hil_gps import ubx_epochs
@@ -59,7 +59,9 @@ def test_the_plant_over_a_pty_gives_the_same_bytes(tmp_path):
 
 def test_taps_parse_in_pyubx2_and_protocol_with_no_errors(tmp_path):
     summary, data = _run(tmp_path, "taps", "--set", "gps.time_to_first_fix_s=1")
-    msgs = [parsed for _, parsed in UBXReader(__import__("io").BytesIO(data["gps"]), protfilter=2)]
+    # ERR_RAISE: a bad checksum, length or message raises (the default, ERR_LOG, only logs it)
+    msgs = [parsed for _, parsed in UBXReader(__import__("io").BytesIO(data["gps"]), protfilter=2,
+                                              quitonerror=ERR_RAISE)]
     names = {m.identity for m in msgs}
     assert {"NAV-POSLLH", "NAV-VELNED", "NAV-SOL"} <= names
     # 4 Hz from the receiver's boot at 0.5 s: about 22 epochs of 3 messages in 6 s (the last may
@@ -163,14 +165,32 @@ def test_radio_bit_errors_are_counted_and_never_acted_on(tmp_path):
     (["--scenario", "checkout", "--set", "sensors.gyro.noise_dps=\"low\""], "error: sensors.gyro.noise_dps: expected a number"),
     (["--scenario", "checkout", "--set", "bench.truth=\"cubic\""], "error: bench.truth: expected one of"),
     (["--scenario", "checkout", "--tap", "nowhere"], "error: --tap 'nowhere': expected STREAM=FILE"),
-    (["--scenario", "checkout", "--gps", "/dev/ttyNOPE"], "error: --gps /dev/ttyNOPE: a live receiver needs --realtime"),
+    (["--scenario", "checkout", "--gps", "loop://"], "error: --gps loop://: a live receiver needs --realtime"),
+    (["--scenario", "checkout", "--gps", "/nonexistent.ubx"], "error: --gps /nonexistent.ubx: no such file or serial port"),
+    (["--scenario", "checkout", "--gps", "/dev/ttyNOPE", "--realtime"],
+     "error: --gps /dev/ttyNOPE: no such file or serial port"),
+    (["--scenario", "checkout", "--tap", "radio-down=same.bin", "--tap", "camera=./same.bin"],
+     "error: --tap 'camera=./same.bin': ./same.bin is already the file of --tap radio-down"),
 ])
 def test_a_bad_run_prints_one_line_naming_the_field_and_exits_2(tmp_path, args, message):
     r = subprocess.run([sys.executable, "-m", "firmware_emu", "run", *args, "--out", str(tmp_path)],
-                       capture_output=True, text=True, timeout=60)
+                       capture_output=True, text=True, timeout=60, cwd=tmp_path)    # (relative taps)
     assert r.returncode == 2
     assert r.stderr.strip().startswith(message), r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("content, problem", [
+    (b"", "the file is empty"),
+    # 3000 bytes without a 0xB5 (UBX's first sync byte): no frame can start anywhere
+    (bytes(i % 0xB5 for i in range(3000)), "no UBX frame in its 3000 bytes (not a u-blox binary log?)"),
+])
+def test_a_gps_file_without_ubx_frames_is_refused_in_one_line(tmp_path, capsys, content, problem):
+    f = tmp_path / "not.ubx"
+    f.write_bytes(content)
+    assert main(["run", "--scenario", "checkout", "--gps", str(f), "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"error: --gps {f}: {problem}"]
+    assert not (tmp_path / "o" / "summary.json").exists()
 
 
 def test_a_realtime_run_gives_the_bytes_of_a_fast_run(tmp_path):
