@@ -13,7 +13,8 @@ the scenario has a `[groundstation]` section, else the scripted peer). `--out DI
                         truth_vs_reference.png (truth_plot.py)
 
 The last three only with the ground station's core (a scripted peer keeps no flight log);
-`plots=False` (--no-plots) skips the PNG files, the slowest part of the output.
+`plots=False` (--no-plots) skips the PNG files, the slowest part of the output. A run first
+removes these names from `--out` (clear_outputs), so what is left there is its own.
 """
 from __future__ import annotations
 
@@ -34,9 +35,30 @@ from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
-           "FLIGHT_LOG"]
+           "clear_outputs", "FLIGHT_LOG", "OUTPUT_FILES"]
 
 FLIGHT_LOG = "flight.log"
+# what a run may write into --out (groundstation's csv_export names its four CSV files); plots/
+# is the run's too: every PNG in it goes (plot_log's names are not known without matplotlib)
+OUTPUT_FILES = ("summary.json", "truth.csv", FLIGHT_LOG, "imu.csv", "gps.csv", "camera.csv",
+                "control.csv")
+PLOTS_DIR = "plots"
+
+
+def clear_outputs(out_dir: str) -> None:
+    """Remove a previous run's outputs from `out_dir`, so that what is there afterwards is this
+    run's only (a --no-plots or scripted-peer run writes fewer files than a full one). Nothing
+    else is touched: the taps, and any file of the user's, stay."""
+    for name in OUTPUT_FILES:
+        with contextlib.suppress(FileNotFoundError):
+            os.remove(os.path.join(out_dir, name))
+    plots = os.path.join(out_dir, PLOTS_DIR)
+    if os.path.isdir(plots):
+        for name in os.listdir(plots):
+            if name.endswith(".png"):
+                os.remove(os.path.join(plots, name))
+        with contextlib.suppress(OSError):      # (not empty: something of the user's is in it)
+            os.rmdir(plots)
 
 
 @contextlib.contextmanager
@@ -85,12 +107,11 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
     log = None
     with configuration_errors():
         peer_name = resolve_peer_name(peer, scenario)
+        if out_dir:
+            clear_outputs(out_dir)      # a new run's files only (and its log, not appended to)
         if out_dir and peer_name == "groundstation":
             from protocol.log import LogWriter
-            log_path = os.path.join(out_dir, FLIGHT_LOG)
-            if os.path.exists(log_path):
-                os.remove(log_path)     # a new run's log, not appended to the last one's
-            log = LogWriter(log_path)
+            log = LogWriter(os.path.join(out_dir, FLIGHT_LOG))
         try:
             bench = Bench(scenario, plant=plant, peer=make_peer(peer_name, scenario, log), taps=taps,
                           vcd=vcd, gps=gps, make_board=make_board)
@@ -151,7 +172,7 @@ def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bo
     truth.write_csv(os.path.join(out_dir, "truth.csv"))
     plot_files: list[str] = []
     damage: list[str] = []
-    plots_dir = os.path.join(out_dir, "plots")
+    plots_dir = os.path.join(out_dir, PLOTS_DIR)
     if with_log:
         from groundstation.flightlog.csv_export import export_csv
         from groundstation.flightlog.replay import replay_log

@@ -101,6 +101,25 @@ def test_a_second_run_into_the_same_directory_replaces_the_first_s_outputs(tmp_p
             assert fresh.read_bytes() == again.read_bytes(), name
 
 
+def test_a_run_that_writes_fewer_files_leaves_none_of_the_previous_run_s(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("the user's")      # not an output: stays
+
+    def listing():
+        return sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    taps = [f"{s}.bin" for s in TAPS]
+    s = _run(out, duration="2")                         # the ground station, with plots
+    assert s["outputs"]["plots"] and (out / "plots").is_dir()
+    s = _run(out, "--no-plots", duration="2")           # no plots: plots/ goes
+    assert not (out / "plots").exists()
+    assert listing() == sorted(s["outputs"]["files"] + taps + ["notes.txt"])
+    s = _run(out, scenario="checkout", duration="2")    # the scripted peer, no flight log: it and
+    #                                                     its CSV files go
+    assert s["outputs"]["files"] == ["summary.json", "truth.csv"]
+    assert listing() == sorted(["summary.json", "truth.csv", "notes.txt"] + taps)
+
+
 def test_the_peer_and_the_action_lists_must_agree(tmp_path, capsys):
     f = tmp_path / "both.toml"
     f.write_text('[groundstation]\n[[operator]]\nat_s = 1\ncommand = "heading on"\n')
