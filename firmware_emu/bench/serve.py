@@ -14,6 +14,10 @@ While waiting for the next slice the bench blocks in select() on both ptys, so a
 are picked up within one slice. The ptys are raw and the bench keeps their slave ends open: a
 peer can open, close and reopen them (pty_port.py). SIGINT or SIGTERM ends the run cleanly
 (summary.json is written if --out was given) with exit code 0.
+
+The summary's error statistics know only the scenario file's references (REFERENCES_NOTE, in
+summary.json as errors.references_from = "scenario"): the ground station on the ptys is another
+program, and the bench sees its commands as radio bytes only.
 """
 from __future__ import annotations
 
@@ -31,7 +35,16 @@ from .run import configuration_errors, write_summary
 from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
-__all__ = ["serve_scenario", "PtyGround"]
+__all__ = ["serve_scenario", "PtyGround", "REFERENCES_NOTE"]
+
+# the ground station is another program: the bench cannot see the references it flies to
+REFERENCES_NOTE = {
+    "references_from": "scenario",
+    "references_note": "the error statistics use the references the scenario's [groundstation] "
+                       "puts in force from the start; what an external ground station commands "
+                       "over the radio (e.g. `ref heading 0` typed in airship-gs) is not seen: "
+                       "for statistics against it, write that reference in the scenario file",
+}
 
 
 class PtyGround:
@@ -104,6 +117,7 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
             except PlantLinkError as e:     # the plant went away: summarise what ran, then say so
                 failure = e
             summary = bench.summary(clock.now_s() - t0, "serve", pacer)
+            summary["errors"].update(REFERENCES_NOTE)
             summary["ptys"] = ground.stats()
             if failure is not None:
                 summary["error"] = str(failure)

@@ -83,6 +83,9 @@ def test_airship_gs_over_ptys_flies_the_emulated_airship_to_the_reference_headin
     assert status["radio_counters"]["checksum_errors"] == 0
     # the truth: serve's summary, the plant's heading against the 0 deg reference
     summary = json.loads((tmp_path / "serve" / "summary.json").read_text())
+    # (the reference of the scenario file: the station's own `ref`, if it typed one, is not seen)
+    assert summary["errors"]["references_from"] == "scenario"
+    assert "not seen" in summary["errors"]["references_note"]
     h = summary["errors"]["heading_deg"]
     assert h["max_abs"] >= 19.0, "it started 20 deg off"
     assert abs(h["final"]) < 5.0 and h["settled_at_s"] is not None, h
