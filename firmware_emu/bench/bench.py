@@ -186,6 +186,8 @@ class Bench:
                                  self.feed, self.board.thrust_n)
         self.lockstep.recorders.append(self.errors.record)
         self.services: list[Callable[[int], None]] = []     # run at every pacer slice (I/O)
+        if self.gps_port is not None:      # a live receiver is read at every slice, in any paced mode
+            self.services.append(self.gps_port.service)
         self._next_slice = self.slice_cycles
         self.started = False
         self.closed = False
@@ -197,7 +199,7 @@ class Bench:
         self.started = True
         if self.vcd is not None:
             self._trace_path = self.vcd + ".mcutrace"
-            self.mcu.trace_to(self._trace_path)
+            self.mcu.trace_to(self._trace_path, pwm_edges=True)     # the ESC pulses too
         self.lockstep.start()            # truth for [0, step] before anything can ask
         self.faults.start(self.mcu.sched, self.fcy_hz, self.board)
         if self.gps_replay is not None:

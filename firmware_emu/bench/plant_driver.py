@@ -140,8 +140,10 @@ class PtyPlant:
                str(scenario.path), "--seed", str(scenario.seed), "--step", repr(step_s)]
         for o in scenario.overrides:
             cmd += ["--set", o]
+        # its own session: a terminal's Ctrl-C (to the foreground process group) stops the
+        # bench, which then steps no more and hangs up; the plant must not die under it first
         self.proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE)
+                                     stderr=subprocess.PIPE, start_new_session=True)
         self.fd = None
         try:
             line = self._first_line(timeout_s)
@@ -168,12 +170,22 @@ class PtyPlant:
         return line
 
     def step(self, t_target_s: float, motor1_n: float, motor2_n: float):
-        return self.client.step(t_target_s, motor1_n, motor2_n)
+        try:
+            return self.client.step(t_target_s, motor1_n, motor2_n)
+        except PlantLinkError as e:
+            try:
+                rc = self.proc.wait(timeout=1.0)     # a dead server explains a broken link
+            except subprocess.TimeoutExpired:
+                raise e from None
+            how = f"was killed by signal {-rc}" if rc < 0 else f"exited with status {rc}"
+            raise PlantLinkError(f"{e} (python -m plant serve {how})") from None
 
     def close(self) -> None:
         if self.fd is not None:
             os.close(self.fd)       # the server sees the hang-up and exits
             self.fd = None
+        elif self.proc.poll() is None:
+            self.proc.terminate()   # never connected (a failed or interrupted start): no hang-up to see
         if self.proc.poll() is None:
             try:
                 self.proc.wait(timeout=5)

@@ -13,14 +13,15 @@ the scenario has a `[groundstation]` section, else the scripted peer). `--out DI
                         truth_vs_reference.png (truth_plot.py)
 
 The last three only with the ground station's core (a scripted peer keeps no flight log);
-`plots=False` (--no-plots) skips the PNG files, the slowest part of the output.
+`plots=False` (--no-plots) skips the PNG files, the slowest part of the output. A run first
+removes these names from `--out` (clear_outputs), so what is left there is its own.
 """
 from __future__ import annotations
 
 import contextlib
 import json
 import os
-import signal
+import sys
 
 from plant.config import ScenarioError
 
@@ -28,13 +29,36 @@ from .bench import Bench
 from .hil_gps import gps_source_kind
 from .pacer import Pacer, WallClock
 from .peers.registry import make_peer, resolve_peer_name
+from .plant_driver import PlantLinkError
 from .truth_record import TruthRecord
 from .scenario import load_scenario
+from .stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
-           "FLIGHT_LOG"]
+           "clear_outputs", "FLIGHT_LOG", "OUTPUT_FILES"]
 
 FLIGHT_LOG = "flight.log"
+# what a run may write into --out (groundstation's csv_export names its four CSV files); plots/
+# is the run's too: every PNG in it goes (plot_log's names are not known without matplotlib)
+OUTPUT_FILES = ("summary.json", "truth.csv", FLIGHT_LOG, "imu.csv", "gps.csv", "camera.csv",
+                "control.csv")
+PLOTS_DIR = "plots"
+
+
+def clear_outputs(out_dir: str) -> None:
+    """Remove a previous run's outputs from `out_dir`, so that what is there afterwards is this
+    run's only (a --no-plots or scripted-peer run writes fewer files than a full one). Nothing
+    else is touched: the taps, and any file of the user's, stay."""
+    for name in OUTPUT_FILES:
+        with contextlib.suppress(FileNotFoundError):
+            os.remove(os.path.join(out_dir, name))
+    plots = os.path.join(out_dir, PLOTS_DIR)
+    if os.path.isdir(plots):
+        for name in os.listdir(plots):
+            if name.endswith(".png"):
+                os.remove(os.path.join(plots, name))
+        with contextlib.suppress(OSError):      # (not empty: something of the user's is in it)
+            os.rmdir(plots)
 
 
 @contextlib.contextmanager
@@ -68,9 +92,14 @@ def _json_default(v):
 def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=(), out_dir="out",
                  realtime=False, speed=1.0, taps=None, vcd=None, plant="inprocess", peer="auto",
                  gps=None, make_board=None, quiet=False, plots=True) -> dict:
-    """Build, run and summarise; returns the summary (also written to out_dir/summary.json)."""
+    """Build, run and summarise; returns the summary (also written to out_dir/summary.json).
+    A plant link that fails mid-run (`--plant pty`, the plant process died) ends the run: the
+    outputs of what ran are written, with the summary's "error", then the PlantLinkError is
+    raised."""
     scenario = load_scenario(scenario_name, overrides, duration_s=duration_s, seed=seed)
-    if gps is not None and gps_source_kind(gps) == "port" and not realtime:
+    with configuration_errors():
+        gps_kind = gps_source_kind(gps) if gps is not None else None     # (a missing file: refused)
+    if gps_kind == "port" and not realtime:
         raise ScenarioError(f"--gps {gps}: a live receiver needs --realtime (virtual time would "
                             "run ahead of it); give a UBX file to replay in fast mode")
     if out_dir:
@@ -78,12 +107,11 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
     log = None
     with configuration_errors():
         peer_name = resolve_peer_name(peer, scenario)
+        if out_dir:
+            clear_outputs(out_dir)      # a new run's files only (and its log, not appended to)
         if out_dir and peer_name == "groundstation":
             from protocol.log import LogWriter
-            log_path = os.path.join(out_dir, FLIGHT_LOG)
-            if os.path.exists(log_path):
-                os.remove(log_path)     # a new run's log, not appended to the last one's
-            log = LogWriter(log_path)
+            log = LogWriter(os.path.join(out_dir, FLIGHT_LOG))
         try:
             bench = Bench(scenario, plant=plant, peer=make_peer(peer_name, scenario, log), taps=taps,
                           vcd=vcd, gps=gps, make_board=make_board)
@@ -94,37 +122,45 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
     truth = TruthRecord(bench.errors.references)
     bench.lockstep.recorders.append(truth.record)
     pacer = Pacer(speed=speed) if realtime else None
-    # Ctrl-C stops the run at the next slice and still writes the summary of what ran
-    stopping = []
-    try:
-        old = signal.signal(signal.SIGINT, lambda *_: stopping.append(1))
-    except ValueError:          # not the main thread: no Ctrl-C handling
-        old = None
-    clock = WallClock()
-    try:
-        t0 = clock.now_s()
-        bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
-        wall_s = clock.now_s() - t0
-        summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
-        summary["interrupted"] = bool(stopping)
-    finally:
-        bench.close()
-        if log is not None:
-            if bench.peer is not None and hasattr(bench.peer, "core"):
-                bench.peer.core.stop_logging()
-            log.close()
-        if old is not None:
-            signal.signal(signal.SIGINT, old)
-    if out_dir:
-        summary["outputs"] = write_outputs(out_dir, truth, with_log=log is not None, plots=plots,
-                                           title=scenario.name)
-        write_summary(summary, out_dir)
+    # Ctrl-C from here on stops the run at the next slice and still writes the outputs of what
+    # ran (a second one while they are written is ignored: they would be left half-written);
+    # before here it is a KeyboardInterrupt, one line and exit 130 from the command line
+    with stop_on_signals([]) as stopping:
+        if not quiet:       # on stderr, so stdout stays the summary; a script can wait for it
+            mode = f"real time, speed {speed:g}" if realtime else "fast"
+            print(f"running {scenario.duration_s:g} s of virtual time ({mode}); Ctrl-C stops the run",
+                  file=sys.stderr, flush=True)
+        clock = WallClock()
+        failure = None
+        try:
+            t0 = clock.now_s()
+            try:
+                bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            except PlantLinkError as e:     # the plant went away: what ran is still worth writing
+                failure = e
+            wall_s = clock.now_s() - t0
+            summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
+            summary["interrupted"] = bool(stopping)
+            if failure is not None:
+                summary["error"] = str(failure)
+        finally:
+            bench.close()
+            if log is not None:
+                if bench.peer is not None and hasattr(bench.peer, "core"):
+                    bench.peer.core.stop_logging()
+                log.close()
+        if out_dir:
+            summary["outputs"] = write_outputs(out_dir, truth, with_log=log is not None, plots=plots,
+                                               title=scenario.name)
+            write_summary(summary, out_dir)
     if not quiet:
         print(format_summary(summary))
         if out_dir:
             print(f"  written to {out_dir}/: {', '.join(summary['outputs']['files'])}"
                   + (f" and {len(summary['outputs']['plots'])} plots in plots/"
                      if summary["outputs"]["plots"] else ""))
+    if failure is not None:
+        raise failure           # after the outputs: the command line's one `error:` line, exit 1
     return summary
 
 
@@ -136,7 +172,7 @@ def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bo
     truth.write_csv(os.path.join(out_dir, "truth.csv"))
     plot_files: list[str] = []
     damage: list[str] = []
-    plots_dir = os.path.join(out_dir, "plots")
+    plots_dir = os.path.join(out_dir, PLOTS_DIR)
     if with_log:
         from groundstation.flightlog.csv_export import export_csv
         from groundstation.flightlog.replay import replay_log

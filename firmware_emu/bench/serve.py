@@ -14,6 +14,10 @@ While waiting for the next slice the bench blocks in select() on both ptys, so a
 are picked up within one slice. The ptys are raw and the bench keeps their slave ends open: a
 peer can open, close and reopen them (pty_port.py). SIGINT or SIGTERM ends the run cleanly
 (summary.json is written if --out was given) with exit code 0.
+
+The summary's error statistics know only the scenario file's references (REFERENCES_NOTE, in
+summary.json as errors.references_from = "scenario"): the ground station on the ptys is another
+program, and the bench sees its commands as radio bytes only.
 """
 from __future__ import annotations
 
@@ -25,11 +29,22 @@ import sys
 from .bench import Bench
 from .line import LineReceiver, LineSender
 from .pacer import Pacer, WallClock
+from .plant_driver import PlantLinkError
 from .pty_port import PtyPort
 from .run import configuration_errors, write_summary
 from .scenario import load_scenario
+from .stop_signals import stop_on_signals
 
-__all__ = ["serve_scenario", "PtyGround"]
+__all__ = ["serve_scenario", "PtyGround", "REFERENCES_NOTE"]
+
+# the ground station is another program: the bench cannot see the references it flies to
+REFERENCES_NOTE = {
+    "references_from": "scenario",
+    "references_note": "the error statistics use the references the scenario's [groundstation] "
+                       "puts in force from the start; what an external ground station commands "
+                       "over the radio (e.g. `ref heading 0` typed in airship-gs) is not seen: "
+                       "for statistics against it, write that reference in the scenario file",
+}
 
 
 class PtyGround:
@@ -89,27 +104,28 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
                       make_board=make_board)
     ground = PtyGround(bench)
     pacer = Pacer(speed=speed, slice_s=slice_s, wait=ground.wait)
-    bench.services.append(ground.service)
-    if bench.gps_port is not None:
-        bench.services.append(bench.gps_port.service)
-    stopping = []
-
-    def stop(*_):
-        stopping.append(1)
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
-    clock = WallClock()
-    try:
-        stdout.write(json.dumps(ground.paths()) + "\n")
-        stdout.flush()
-        t0 = clock.now_s()
-        bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
-        summary = bench.summary(clock.now_s() - t0, "serve", pacer)
-        summary["ptys"] = ground.stats()
-    finally:
-        bench.close()
-        ground.close()
-        for s, h in old.items():
-            signal.signal(s, h)
+    bench.services.append(ground.service)     # (the --gps port's service is the bench's own)
+    with stop_on_signals([], (signal.SIGINT, signal.SIGTERM)) as stopping:
+        clock = WallClock()
+        try:
+            stdout.write(json.dumps(ground.paths()) + "\n")
+            stdout.flush()
+            t0 = clock.now_s()
+            failure = None
+            try:
+                bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
+            except PlantLinkError as e:     # the plant went away: summarise what ran, then say so
+                failure = e
+            summary = bench.summary(clock.now_s() - t0, "serve", pacer)
+            summary["errors"].update(REFERENCES_NOTE)
+            summary["ptys"] = ground.stats()
+            if failure is not None:
+                summary["error"] = str(failure)
+        finally:
+            bench.close()
+            ground.close()
     if out_dir:
         write_summary(summary, out_dir)
+    if failure is not None:
+        raise failure
     return summary

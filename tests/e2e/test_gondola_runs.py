@@ -2,13 +2,19 @@
 the plant over a pty, taps that other tools read, hardware-in-the-loop GPS replay, faults, and
 the command line's errors."""
 import json
+import os
+import signal
 import subprocess
 import sys
+import threading
+import time
+import tty
 
 import pytest
-from pyubx2 import UBXReader
+from pyubx2 import ERR_RAISE, UBXReader
 
 from firmware_emu.cli import main
+from firmware_emu.bench.hil_gps import ubx_epochs
 from firmware_emu.bench.summary import without_wall
 from protocol import link
 
@@ -53,7 +59,9 @@ def test_the_plant_over_a_pty_gives_the_same_bytes(tmp_path):
 
 def test_taps_parse_in_pyubx2_and_protocol_with_no_errors(tmp_path):
     summary, data = _run(tmp_path, "taps", "--set", "gps.time_to_first_fix_s=1")
-    msgs = [parsed for _, parsed in UBXReader(__import__("io").BytesIO(data["gps"]), protfilter=2)]
+    # ERR_RAISE: a bad checksum, length or message raises (the default, ERR_LOG, only logs it)
+    msgs = [parsed for _, parsed in UBXReader(__import__("io").BytesIO(data["gps"]), protfilter=2,
+                                              quitonerror=ERR_RAISE)]
     names = {m.identity for m in msgs}
     assert {"NAV-POSLLH", "NAV-VELNED", "NAV-SOL"} <= names
     # 4 Hz from the receiver's boot at 0.5 s: about 22 epochs of 3 messages in 6 s (the last may
@@ -92,6 +100,44 @@ def test_a_recorded_gps_stream_replays_into_uart2(tmp_path):
     assert s["links"]["radio-down"]["peer"]["messages"].get("GPS", 0) >= 15
 
 
+def test_a_live_receiver_on_a_pty_feeds_uart2_in_a_realtime_run(tmp_path):
+    """--gps PORT in `run --realtime`: the bench reads the port at every pacer slice. The
+    'receiver' is a thread writing a recorded stream's epochs into a pty's master, one every
+    50 ms (about 3 kB/s, half of 57600 baud), cycling through the log."""
+    _, rec = _run(tmp_path, "record", "--set", "gps.time_to_first_fix_s=1")
+    epochs = [b for _, b in ubx_epochs(rec["gps"])]
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    os.set_blocking(master, False)
+    stop = threading.Event()
+
+    def receiver():
+        i = 0
+        while not stop.wait(0.05):
+            try:
+                os.write(master, epochs[i % len(epochs)])
+            except BlockingIOError:     # nobody reads the slave: a real line loses the bytes
+                pass
+            i += 1
+    feeder = threading.Thread(target=receiver, daemon=True)
+    feeder.start()
+    try:
+        s, d = _run(tmp_path, "live", "--realtime", "--gps", os.ttyname(slave), duration="2")
+    finally:
+        stop.set()
+        feeder.join(timeout=5)
+        os.close(master)
+        os.close(slave)
+    src = s["gps_source"]
+    assert src["kind"] == "serial" and src["bytes_in"] > 0, src
+    # what UART2 received is the receiver's bytes unchanged, in order (the first epochs written
+    # before the bench opened the port are flushed by the open, as on a real port)
+    assert d["gps"] and d["gps"] in b"".join(epochs) * 60
+    assert s["links"]["gps"]["monitor"]["good"] > 0 and s["links"]["gps"]["monitor"]["bad"] == 0
+    assert s["links"]["gps"]["firmware"]["good"] > 0 and s["links"]["gps"]["firmware"]["bad"] == 0
+    assert s["links"]["radio-down"]["peer"]["messages"].get("GPS", 0) > 0, "forwarded to the ground"
+
+
 def test_radio_bit_errors_are_counted_and_never_acted_on(tmp_path):
     f = tmp_path / "noisy.toml"
     f.write_text(open(__import__("firmware_emu.bench.scenario", fromlist=["x"]).scenario_file("checkout")).read()
@@ -119,14 +165,32 @@ def test_radio_bit_errors_are_counted_and_never_acted_on(tmp_path):
     (["--scenario", "checkout", "--set", "sensors.gyro.noise_dps=\"low\""], "error: sensors.gyro.noise_dps: expected a number"),
     (["--scenario", "checkout", "--set", "bench.truth=\"cubic\""], "error: bench.truth: expected one of"),
     (["--scenario", "checkout", "--tap", "nowhere"], "error: --tap 'nowhere': expected STREAM=FILE"),
-    (["--scenario", "checkout", "--gps", "/dev/ttyNOPE"], "error: --gps /dev/ttyNOPE: a live receiver needs --realtime"),
+    (["--scenario", "checkout", "--gps", "loop://"], "error: --gps loop://: a live receiver needs --realtime"),
+    (["--scenario", "checkout", "--gps", "/nonexistent.ubx"], "error: --gps /nonexistent.ubx: no such file or serial port"),
+    (["--scenario", "checkout", "--gps", "/dev/ttyNOPE", "--realtime"],
+     "error: --gps /dev/ttyNOPE: no such file or serial port"),
+    (["--scenario", "checkout", "--tap", "radio-down=same.bin", "--tap", "camera=./same.bin"],
+     "error: --tap 'camera=./same.bin': ./same.bin is already the file of --tap radio-down"),
 ])
 def test_a_bad_run_prints_one_line_naming_the_field_and_exits_2(tmp_path, args, message):
     r = subprocess.run([sys.executable, "-m", "firmware_emu", "run", *args, "--out", str(tmp_path)],
-                       capture_output=True, text=True, timeout=60)
+                       capture_output=True, text=True, timeout=60, cwd=tmp_path)    # (relative taps)
     assert r.returncode == 2
     assert r.stderr.strip().startswith(message), r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("content, problem", [
+    (b"", "the file is empty"),
+    # 3000 bytes without a 0xB5 (UBX's first sync byte): no frame can start anywhere
+    (bytes(i % 0xB5 for i in range(3000)), "no UBX frame in its 3000 bytes (not a u-blox binary log?)"),
+])
+def test_a_gps_file_without_ubx_frames_is_refused_in_one_line(tmp_path, capsys, content, problem):
+    f = tmp_path / "not.ubx"
+    f.write_bytes(content)
+    assert main(["run", "--scenario", "checkout", "--gps", str(f), "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"error: --gps {f}: {problem}"]
+    assert not (tmp_path / "o" / "summary.json").exists()
 
 
 def test_a_realtime_run_gives_the_bytes_of_a_fast_run(tmp_path):
@@ -139,17 +203,70 @@ def test_a_realtime_run_gives_the_bytes_of_a_fast_run(tmp_path):
     assert s2["wall_s"] >= 2.0 / 3.0 * 0.95, "it waited for the wall clock (5 % for timer slack)"
 
 
-def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path):
-    import signal
-    import time
+@pytest.mark.parametrize("plant", ["inprocess", "pty"])
+def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path, plant):
+    """As a terminal's Ctrl-C: SIGINT to the whole process group, once the run has said it is
+    running (its stderr line), however long the start-up took."""
     p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario", "checkout",
-                          "--duration", "600", "--out", str(tmp_path), "--quiet"], stderr=subprocess.PIPE)
-    time.sleep(3.0)                 # a wall-clock pause of the test, not of the emulator
-    p.send_signal(signal.SIGINT)
-    assert p.wait(timeout=30) == 0, p.stderr.read()
-    p.stderr.close()
+                          "--duration", "600", "--out", str(tmp_path), "--plant", plant],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    try:
+        ready = p.stderr.readline()         # blocks until the run has begun (or the process ended)
+        assert "running 600 s of virtual time (fast); Ctrl-C stops the run" in ready, ready
+        time.sleep(0.5)     # into the run; how far it got does not matter (any 0 <= t < 600 s)
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 0, err
+    assert err == "", "no traceback, nothing but the readiness line"
+    assert "checkout:" in out and "simulated" in out, "the terminal summary was printed"
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert s["interrupted"] is True and 0 < s["simulated_s"] < 600
+    assert s["interrupted"] is True and 0 <= s["simulated_s"] < 600
+    assert s["plant"]["driver"] == plant
+
+
+def test_ctrl_c_before_the_run_has_begun_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
+    # the KeyboardInterrupt a Ctrl-C raises while the bench is still being built (or numpy is
+    # still loading): no handler of the run's is in place yet
+    import firmware_emu.bench.run as run_module
+
+    def interrupted_build(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(run_module, "Bench", interrupted_build)
+    assert main(["run", "--scenario", "checkout", "--out", str(tmp_path / "o")]) == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["airship-emu: interrupted before the run began"]
+    assert not (tmp_path / "o" / "summary.json").exists()
+
+
+def test_a_plant_that_dies_mid_run_gives_one_error_line_exit_1_and_the_summary_of_what_ran(tmp_path):
+    p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario", "checkout",
+                          "--duration", "600", "--out", str(tmp_path), "--plant", "pty"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        ready = p.stderr.readline()         # the plant server is up and being stepped
+        assert "Ctrl-C stops the run" in ready, ready
+        with open(f"/proc/{p.pid}/task/{p.pid}/children") as f:
+            (plant_pid,) = [int(c) for c in f.read().split()]     # the only child: the server
+        os.kill(plant_pid, signal.SIGKILL)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 1, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: plant link: "), err       # no traceback
+    assert lines[0].endswith("(python -m plant serve was killed by signal 9)"), err
+    assert "checkout:" in out, "the terminal summary was printed"
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["error"] == lines[0][len("error: "):]
+    assert 0 <= s["simulated_s"] < 600 and s["interrupted"] is False      # however far it got
+    assert (tmp_path / "truth.csv").exists()
 
 
 def test_an_artificially_slow_isr_overruns_uart2_and_the_summary_counts_it(tmp_path):
