@@ -13,8 +13,13 @@ COLUMNS = ["t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "u_mp
            "p_rps", "q_rps", "r_rps", "tether_tension_n", "wind_n_mps", "wind_e_mps", "wind_d_mps",
            "motor1_n", "motor2_n", "on_ground"]
 TOP_LEVEL = {"name", "description", "duration_s", "seed"}
+PLANT_TABLES = {"airship", "tether", "wind", "initial", "thrust"}
+# Sections docs/architecture.md gives to other owners (firmware_emu's bench reads them: the list
+# is firmware_emu.bench.scenario.SECTIONS without the plant's, checked by tests/plant/test_config.py).
+# `plant simulate` flies only a scenario's plant part and leaves their contents to their owners.
 OWNED_ELSEWHERE = {"gondola", "gps", "compass", "sensors", "motors", "radio", "camera", "faults",
-                   "groundstation"}
+                   "groundstation", "bench", "summary"}
+OWNED_ELSEWHERE_ARRAYS = {"operator", "script"}     # [[operator]], [[script]]: arrays of tables
 
 
 @dataclass
@@ -29,9 +34,14 @@ def prepare(scenario: str, duration_s: float | None = None, seed: int | None = N
             overrides: list[str] | None = None, step_s: float = DEFAULT_STEP_S) -> Run:
     data = load_scenario(scenario, overrides)
     for key, value in data.items():
+        if key in OWNED_ELSEWHERE or key in OWNED_ELSEWHERE_ARRAYS:
+            continue                       # another package's section: not ours to read
+        if key in PLANT_TABLES and not isinstance(value, dict):
+            raise ScenarioError(f"{key}: expected a table ([{key}]), got {value!r}")
         if isinstance(value, dict):
-            if key not in {"airship", "tether", "wind", "initial", "thrust"} | OWNED_ELSEWHERE:
-                raise ScenarioError(f"{key}: unknown section")
+            if key not in PLANT_TABLES:
+                known = sorted(PLANT_TABLES | OWNED_ELSEWHERE | OWNED_ELSEWHERE_ARRAYS)
+                raise ScenarioError(f"{key}: unknown section (known: {', '.join(known)})")
         elif key not in TOP_LEVEL:
             raise ScenarioError(f"{key}: unknown top-level key (known: {', '.join(sorted(TOP_LEVEL))})")
     setup = plant_from_scenario(data, seed)

@@ -1,4 +1,5 @@
 """Scenario loading: named scenarios, overrides, and errors that name the field."""
+import pathlib
 import subprocess
 import sys
 
@@ -79,3 +80,43 @@ def test_cli_writes_the_same_bytes_for_the_same_seed(tmp_path):
     header = out[0].splitlines()[0].decode()
     assert header.startswith("t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,u_mps,v_mps,w_mps,p_rps,q_rps,r_rps,tether_tension_n")
     assert len(out[0].splitlines()) == 1 + 20 * 5 + 1
+
+
+RIG_SCENARIOS = sorted((pathlib.Path(__file__).resolve().parents[2] / "firmware_emu" / "scenarios").glob("*.toml"))
+
+
+def test_the_sections_left_to_other_owners_are_those_the_rig_reads():
+    # docs/architecture.md's table: every section firmware_emu's bench accepts is either the
+    # plant's or one `plant simulate` leaves to its owner, tables and arrays of tables alike.
+    from firmware_emu.bench import scenario as rig
+    from plant import simulate
+    assert set(rig.SECTIONS) == set(rig.PLANT_SECTIONS) | simulate.OWNED_ELSEWHERE | simulate.OWNED_ELSEWHERE_ARRAYS
+    assert set(rig.ARRAY_SECTIONS) == simulate.OWNED_ELSEWHERE_ARRAYS
+    assert set(rig.TOP_LEVEL) == simulate.TOP_LEVEL
+
+
+@pytest.mark.parametrize("path", RIG_SCENARIOS, ids=lambda p: p.stem)
+def test_plant_simulate_flies_the_plant_part_of_every_rig_scenario(path, tmp_path):
+    # A whole-rig scenario has [summary], [bench], [[operator]], [[script]] ...: ignored here;
+    # without [thrust] the motors give no thrust.
+    run = prepare(str(path), 2.0)
+    assert run.thrust.at(0.0) == (0.0, 0.0)
+    rig = load_scenario(str(path))
+    assert run.plant.params == plant_from_scenario(rig).params
+    r = subprocess.run([sys.executable, "-m", "plant", "simulate", "--scenario", str(path), "--duration", "1",
+                        "--csv", str(tmp_path / "o.csv")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert len((tmp_path / "o.csv").read_text().splitlines()) == 1 + 11       # header, 0.0 .. 1.0 s at 10 Hz
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[windd]\nspeed_mps = 1\n", "windd: unknown section (known: airship, bench, camera"),
+    ('nmae = "x"\n', "nmae: unknown top-level key"),
+    ("airship = 3\n", "airship: expected a table ([airship]), got 3"),
+])
+def test_an_unknown_section_or_key_is_still_an_error(text, message, tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text(text)
+    with pytest.raises(ScenarioError) as e:
+        prepare(str(f))
+    assert message in str(e.value)
