@@ -27,7 +27,8 @@ import termios
 import tty
 import zlib
 
-from plant.config import ScenarioError, load_scenario, plant_from_scenario, scenario_path
+from plant.config import ScenarioError, apply_overrides, plant_from_scenario, scenario_path
+from plant.config.files import parse_scenario, read_scenario_bytes
 from plant.plant import DEFAULT_STEP_S, Plant
 from protocol import plantlink
 
@@ -127,8 +128,9 @@ def main_serve(args) -> int:
         if not (args.step > 0 and math.isfinite(args.step)):
             raise ScenarioError(f"--step: must be > 0, got {args.step}")
         path = scenario_path(args.scenario)
-        crc = zlib.crc32(path.read_bytes())
-        data = load_scenario(str(path), args.set)
+        raw = read_scenario_bytes(path)
+        crc = zlib.crc32(raw)
+        data = apply_overrides(parse_scenario(path, raw), args.set)   # the bytes the CRC covers
         setup = plant_from_scenario(data, args.seed)
         plant = Plant(setup.params, setup.wind, setup.initial, step_s=args.step)
     except ScenarioError as e:

@@ -26,13 +26,27 @@ def scenario_path(name_or_file: str) -> pathlib.Path:
                         f"(named: {', '.join(named_scenarios())})")
 
 
+def read_scenario_bytes(path: pathlib.Path) -> bytes:
+    """The file's bytes, or a ScenarioError naming the scenario file (not whatever else is open)."""
+    try:
+        return path.read_bytes()
+    except OSError as e:
+        raise ScenarioError(f"scenario {path}: cannot be read: {e.strerror or e}") from None
+
+
+def parse_scenario(path: pathlib.Path, raw: bytes) -> dict:
+    """TOML from the file's bytes (UTF-8, as TOML requires)."""
+    try:
+        return tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"scenario {path}: not valid TOML: not UTF-8 text (byte {e.start})") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"scenario {path}: not valid TOML: {e}") from None
+
+
 def load_scenario(name_or_file: str, overrides: list[str] | None = None) -> dict:
     p = scenario_path(name_or_file)
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(f"scenario {p}: not valid TOML: {e}") from None
-    return apply_overrides(data, overrides or [])
+    return apply_overrides(parse_scenario(p, read_scenario_bytes(p)), overrides or [])
 
 
 def apply_overrides(scenario: dict, overrides: list[str]) -> dict:

@@ -120,3 +120,26 @@ def test_an_unknown_section_or_key_is_still_an_error(text, message, tmp_path):
     with pytest.raises(ScenarioError) as e:
         prepare(str(f))
     assert message in str(e.value)
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "plant", *args], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("command", ["simulate", "serve"])
+def test_a_scenario_file_that_is_not_text_is_an_error_naming_it(command, tmp_path):
+    f = tmp_path / "binary.toml"
+    f.write_bytes(b"name = \"x\"\n\xd0\xcf\x11\xe0 binary")
+    extra = ["--csv", str(tmp_path / "o.csv")] if command == "simulate" else []
+    r = _cli(command, "--scenario", str(f), *extra)
+    assert r.returncode == 2
+    assert r.stderr == f"error: scenario {f}: not valid TOML: not UTF-8 text (byte 11)\n"
+
+
+@pytest.mark.skipif(not pathlib.Path("/proc/self/mem").exists(), reason="needs Linux's /proc")
+def test_a_scenario_that_cannot_be_read_is_blamed_on_the_scenario_not_the_csv(tmp_path):
+    # /proc/self/mem is a file whose read at offset 0 fails with EIO
+    r = _cli("simulate", "--scenario", "/proc/self/mem", "--csv", str(tmp_path / "o.csv"))
+    assert r.returncode == 2
+    assert r.stderr == "error: scenario /proc/self/mem: cannot be read: Input/output error\n"
+    assert not (tmp_path / "o.csv").exists()
