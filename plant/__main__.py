@@ -6,6 +6,7 @@ python -m plant serve --scenario FILE [--seed N] [--step S] [--set ...] [--pty]
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from plant.config import ScenarioError, named_scenarios
@@ -36,10 +37,9 @@ def main(argv=None) -> int:
         return 0
     from plant.simulate import prepare, write_csv
     try:
-        if args.rate <= 0:
-            raise ScenarioError(f"--rate: must be > 0, got {args.rate}")
-        if args.step <= 0:
-            raise ScenarioError(f"--step: must be > 0, got {args.step}")
+        for flag, value in (("--duration", args.duration), ("--step", args.step), ("--rate", args.rate)):
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ScenarioError(f"{flag}: must be a finite number > 0, got {value:g}")
         run = prepare(args.scenario, args.duration, args.seed, args.set, args.step)
         n = write_csv(run, args.csv, args.rate)
     except ScenarioError as e:

@@ -143,3 +143,12 @@ def test_a_scenario_that_cannot_be_read_is_blamed_on_the_scenario_not_the_csv(tm
     assert r.returncode == 2
     assert r.stderr == "error: scenario /proc/self/mem: cannot be read: Input/output error\n"
     assert not (tmp_path / "o.csv").exists()
+
+
+@pytest.mark.parametrize("flag, value", [("--duration", "inf"), ("--duration", "nan"), ("--duration", "0"),
+                                         ("--step", "nan"), ("--step", "-0.05"), ("--step", "inf"),
+                                         ("--rate", "nan"), ("--rate", "0"), ("--rate", "inf")])
+def test_cli_needs_finite_positive_duration_step_and_rate(flag, value, tmp_path, capsys):
+    from plant.__main__ import main
+    assert main(["simulate", "--scenario", "thesis-sim1", "--csv", str(tmp_path / "o.csv"), flag, value]) == 2
+    assert capsys.readouterr().err == f"error: {flag}: must be a finite number > 0, got {float(value):g}\n"
