@@ -35,7 +35,7 @@ def main(argv=None) -> int:
     if args.command == "scenarios":
         print("\n".join(named_scenarios()))
         return 0
-    from plant.simulate import prepare, write_csv
+    from plant.simulate import PlantDiverged, prepare, write_csv
     try:
         for flag, value in (("--duration", args.duration), ("--step", args.step), ("--rate", args.rate)):
             if value is not None and not (math.isfinite(value) and value > 0):
@@ -48,6 +48,9 @@ def main(argv=None) -> int:
     except OSError as e:
         print(f"error: {args.csv}: {e.strerror}", file=sys.stderr)
         return 2
+    except PlantDiverged as e:
+        print(f"error: {e}; {args.csv} holds the rows before t = {e.t_s:g} s", file=sys.stderr)
+        return 3
     print(f"{run.name}: {run.duration_s:g} s simulated, {n} rows -> {args.csv}")
     return 0
 

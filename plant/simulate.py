@@ -22,6 +22,21 @@ OWNED_ELSEWHERE = {"gondola", "gps", "compass", "sensors", "motors", "radio", "c
 OWNED_ELSEWHERE_ARRAYS = {"operator", "script"}     # [[operator]], [[script]]: arrays of tables
 
 
+# Chapter 2's aerodynamics are incompressible: a body speed, or a hull-tip speed |omega| L/2,
+# beyond the speed of sound is no flight of this model but a numerical divergence.
+SPEED_OF_SOUND_MPS = 340.0
+LARGEST_STABLE_STEP_S = 0.5     # measured over every named scenario (docs/plant.md "The integrator and its step")
+
+
+class PlantDiverged(FloatingPointError):
+    """The run blew up: its state is not finite or not physical (SPEED_OF_SOUND_MPS)."""
+
+    def __init__(self, t_s: float, step_s: float):
+        self.t_s, self.step_s = t_s, step_s
+        super().__init__(f"plant diverged at t = {t_s:.3f} s with a {step_s:g} s step; reduce --step "
+                         f"(every named scenario is stable up to {LARGEST_STABLE_STEP_S:g} s, docs/plant.md)")
+
+
 @dataclass
 class Run:
     plant: Plant
@@ -55,8 +70,12 @@ def prepare(scenario: str, duration_s: float | None = None, seed: int | None = N
 
 
 def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
-    """Fly `run` and return (and write to the csv.writer `sink`) one row per output sample."""
+    """Fly `run` and return (and write to the csv.writer `sink`) one row per output sample.
+
+    Raises PlantDiverged at the first row whose state is not finite or not physical; the rows
+    before it have been written."""
     p = run.plant
+    tip_m = 0.5 * p.params.airship.length_m
     steps_per_row = 1.0 / (rate_hz * p.step_s)
     k = round(steps_per_row)
     if k < 1 or abs(steps_per_row - k) > 1e-9 * steps_per_row:
@@ -71,6 +90,10 @@ def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
     while True:
         if n % k == 0:
             tr = p.truth()
+            u, v, w = tr.velocity_body_mps
+            if not (math.sqrt(u * u + v * v + w * w) < SPEED_OF_SOUND_MPS
+                    and max(map(abs, tr.rates_body_rps)) * tip_m < SPEED_OF_SOUND_MPS):
+                raise PlantDiverged(tr.t_s, p.step_s)
             row = [tr.t_s, *tr.position_ned_m, math.degrees(tr.roll_rad), math.degrees(tr.pitch_rad),
                    tr.heading_deg, *tr.velocity_body_mps, *tr.rates_body_rps, tr.tether_tension_n,
                    *tr.wind_ned_mps, *tr.thrust_n, int(tr.on_ground)]
@@ -82,7 +105,10 @@ def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
         while ci < len(change_steps) and change_steps[ci] <= n:
             p.set_thrust(*run.thrust.at(change_steps[ci] * p.step_s + 1e-9 * p.step_s))
             ci += 1
-        p.step()
+        try:
+            p.step()
+        except FloatingPointError:
+            raise PlantDiverged((n + 1) * p.step_s, p.step_s) from None
         n += 1
     return rows
 

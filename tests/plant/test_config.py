@@ -3,6 +3,7 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from plant.config import ScenarioError, apply_overrides, load_scenario, named_scenarios, plant_from_scenario
@@ -152,3 +153,20 @@ def test_cli_needs_finite_positive_duration_step_and_rate(flag, value, tmp_path,
     from plant.__main__ import main
     assert main(["simulate", "--scenario", "thesis-sim1", "--csv", str(tmp_path / "o.csv"), flag, value]) == 2
     assert capsys.readouterr().err == f"error: {flag}: must be a finite number > 0, got {float(value):g}\n"
+
+
+@pytest.mark.parametrize("args, t_s", [(["--scenario", "thesis-sim2-4", "--step", "1", "--rate", "1"], 14.0),
+                                       (["--scenario", "thesis-sim1", "--set", "airship.ballast_kg=1e6"], 4.5)])
+def test_a_diverging_run_says_so_in_one_line_and_writes_no_unphysical_row(args, t_s, tmp_path, capsys):
+    # RK4 at 1 s is far past the tether's stability limit (~0.5 s); a 1e6 kg ballast sinks
+    # into the ground spring faster than a 50 ms step can follow. Both used to write rows of
+    # 1e72 and end in a FloatingPointError traceback.
+    from plant.__main__ import main
+    out = tmp_path / "o.csv"
+    assert main(["simulate", *args, "--duration", "60", "--csv", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: plant diverged at t = {t_s:.3f} s with a ") and "reduce --step" in err
+    assert err.count("\n") == 1
+    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert rows[-1, 0] < t_s and np.all(np.isfinite(rows))
+    assert np.all(np.linalg.norm(rows[:, 7:10], axis=1) < 340.0)      # below the speed of sound
