@@ -34,6 +34,7 @@ class Plant:
         self.params = params or PlantParams()
         self.wind = wind if wind is not None else ConstantWind()
         self.initial = initial or InitialState()
+        self.initial.check_above_ground(self.params)
         self.step_s = float(step_s)
         self.ground_wind_altitude_m = ground_wind_altitude_m
         self._f = make_derivative(self.params)

@@ -7,14 +7,7 @@ import types
 import typing
 
 from plant.config.errors import ScenarioError
-
-
-def _describe(value) -> str:
-    if isinstance(value, str):
-        return f'"{value}"'
-    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
-        return str(int(value))          # -3, not -3.0: as the user wrote it
-    return repr(value)
+from plant.parameters.checks import ParameterError, describe as _describe
 
 
 def check_number(name: str, value) -> float:
@@ -69,7 +62,10 @@ def build(cls, table: dict, section: str):
             known = ", ".join(sorted(names))
             raise ScenarioError(f"{section}.{key}: unknown key (known: {known})")
         kwargs[key] = _convert(f"{section}.{key}", hints[key], value)
-    return cls(**kwargs)
+    try:
+        return cls(**kwargs)
+    except ParameterError as e:         # the dataclass's own check (__post_init__), named in the file
+        raise ScenarioError(f"{section}.{e}") from None
 
 
 def require(name: str, ok: bool, rule: str, value) -> None:

@@ -5,68 +5,17 @@ bench can hand it a whole scenario whose other sections belong to other packages
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 from plant.config.errors import ScenarioError
 from plant.config.fields import build, check_number, require
 from plant.initial import InitialState
-from plant.parameters import AirshipParams, PlantParams, TetherParams, TETHER_MODELS
-from plant.parameters.airship import GASES_KG_PER_M3
+from plant.parameters import AirshipParams, PlantParams, TetherParams
+from plant.parameters.checks import ParameterError
 from plant.wind import (CompositeWind, ConstantWind, DrydenTurbulence, OneMinusCosineGust,
                         ThesisRandomWind, WindSchedule)
 
 PLANT_SECTIONS = ("airship", "tether", "wind", "initial")
-
-# fields that must be > 0 (the rest of the numbers may be zero or, for positions, negative)
-_AIRSHIP_POSITIVE = {
-    "hull_mass_kg", "fins_mass_kg", "gondola_mass_kg", "volume_m3", "length_m", "diameter_m",
-    "air_density_kg_per_m3", "gravity_mps2", "fin_semi_span_m", "hull_station_spacing_m",
-    "ground_stiffness_n_per_m", "ground_friction_speed_mps", "fin_end_aft_m",
-}
-_AIRSHIP_NON_NEGATIVE = {
-    "tether_mass_kg", "ballast_kg", "hull_radius_x_m", "hull_radius_yz_m", "gondola_distance_m",
-    "com_below_cov_m", "fin_radius_x_m", "fin_distance_aft_m", "motor_pitch_arm_m", "motor_yaw_arm_m",
-    "fin_start_aft_m", "fin_efficiency", "fin_body_radius_m", "fin_k44", "nose_to_cov_m",
-    "hull_finite_length_efficiency", "cross_flow_drag_coefficient", "fin_area_m2",
-    "fin_pressure_slope_per_deg", "axial_drag_coefficient", "axial_drag_coefficient_high_alpha",
-    "side_force_slope", "opposing_lift_slope", "ground_damping_ns_per_m", "ground_friction_coefficient",
-    "yaw_damping_nm_s_per_rad",
-}
-
-
-def validate_airship(a: AirshipParams, section: str = "airship") -> AirshipParams:
-    for f in fields(a):
-        v = getattr(a, f.name)
-        if f.name in _AIRSHIP_POSITIVE:
-            require(f"{section}.{f.name}", v > 0, "must be > 0", v)
-        elif f.name in _AIRSHIP_NON_NEGATIVE:
-            require(f"{section}.{f.name}", v >= 0, "must be >= 0", v)
-    require(f"{section}.gas", a.gas in GASES_KG_PER_M3, f"expected one of {', '.join(GASES_KG_PER_M3)}", a.gas)
-    require(f"{section}.length_m", a.length_m > a.diameter_m,
-            "must exceed diameter_m (a prolate hull)", a.length_m)
-    require(f"{section}.fin_end_aft_m", a.fin_end_aft_m > a.fin_start_aft_m,
-            "must exceed fin_start_aft_m", a.fin_end_aft_m)
-    require(f"{section}.hull_viscous_source", a.hull_viscous_source in ("integrals", "printed"),
-            "expected 'integrals' or 'printed'", a.hull_viscous_source)
-    require(f"{section}.added_mass_velocity", a.added_mass_velocity in ("ground", "air"),
-            "expected 'ground' or 'air'", a.added_mass_velocity)
-    n = len(a.hull_station_from_nose_m)
-    require(f"{section}.hull_station_area_loss_m2", len(a.hull_station_area_loss_m2) == n,
-            f"needs {n} values like hull_station_from_nose_m", list(a.hull_station_area_loss_m2))
-    require(f"{section}.hull_station_diameter_m", len(a.hull_station_diameter_m) == n,
-            f"needs {n} values like hull_station_from_nose_m", list(a.hull_station_diameter_m))
-    if a.inertia_factors is not None:
-        require(f"{section}.inertia_factors", all(0 <= k <= 1 for k in a.inertia_factors),
-                "each factor must be in [0, 1]", list(a.inertia_factors))
-    return a
-
-
-def validate_tether(t: TetherParams, section: str = "tether") -> TetherParams:
-    require(f"{section}.length_m", t.length_m > 0, "must be > 0", t.length_m)
-    require(f"{section}.model", t.model in TETHER_MODELS, f"expected one of {', '.join(TETHER_MODELS)}", t.model)
-    require(f"{section}.stiffness_n_per_m", t.stiffness_n_per_m > 0, "must be > 0", t.stiffness_n_per_m)
-    require(f"{section}.damping_ns_per_m", t.damping_ns_per_m >= 0, "must be >= 0", t.damping_ns_per_m)
-    return t
 
 
 def _get(table: dict, section: str, key: str, default=None, kind: str = "number"):
@@ -180,10 +129,14 @@ def plant_from_scenario(scenario: dict, seed: int | None = None) -> PlantSetup:
         seed = scenario.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ScenarioError(f"seed: expected a non-negative integer, got {seed!r}")
-    airship = validate_airship(build(AirshipParams, scenario.get("airship", {}), "airship"))
-    tether = validate_tether(build(TetherParams, scenario.get("tether", {}), "tether"))
+    # each dataclass checks its own fields (__post_init__); build names the section
+    airship = build(AirshipParams, scenario.get("airship", {}), "airship")
+    tether = build(TetherParams, scenario.get("tether", {}), "tether")
     wind = wind_from_table(scenario.get("wind", {}), seed)
     initial = build(InitialState, scenario.get("initial", {}), "initial")
-    if initial.position_ned_m is not None and initial.on_ground:
-        raise ScenarioError("initial.position_ned_m: give either a position or on_ground = true, not both")
-    return PlantSetup(PlantParams(airship, tether), wind, initial)
+    params = PlantParams(airship, tether)
+    try:
+        initial.check_above_ground(params)
+    except ParameterError as e:
+        raise ScenarioError(f"initial.{e}") from None
+    return PlantSetup(params, wind, initial)

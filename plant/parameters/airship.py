@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from plant.parameters.checks import finite, require
+
 GASES_KG_PER_M3 = {"hydrogen": 0.084, "helium": 0.169}   # table 3.1, sea level and 20 C
 
 
@@ -113,6 +115,56 @@ class AirshipParams:
     ground_friction_coefficient: float = 0.6
     ground_friction_speed_mps: float = 0.05   # below this the friction is viscous (no stick-slip)
 
+    def __post_init__(self):
+        for name in _POSITIVE:
+            v = finite(name, getattr(self, name))
+            require(name, v > 0, "must be > 0", v)
+        for name in _NON_NEGATIVE:
+            v = finite(name, getattr(self, name))
+            require(name, v >= 0, "must be >= 0", v)
+        require("gas", self.gas in GASES_KG_PER_M3, f"expected one of {', '.join(GASES_KG_PER_M3)}", self.gas)
+        require("length_m", self.length_m > self.diameter_m, "must exceed diameter_m (a prolate hull)",
+                self.length_m)
+        require("fin_end_aft_m", self.fin_end_aft_m > self.fin_start_aft_m, "must exceed fin_start_aft_m",
+                self.fin_end_aft_m)
+        require("hull_viscous_source", self.hull_viscous_source in ("integrals", "printed"),
+                "expected 'integrals' or 'printed'", self.hull_viscous_source)
+        require("added_mass_velocity", self.added_mass_velocity in ("ground", "air"),
+                "expected 'ground' or 'air'", self.added_mass_velocity)
+        n = len(self.hull_station_from_nose_m)
+        for name in ("hull_station_area_loss_m2", "hull_station_diameter_m"):
+            require(name, len(getattr(self, name)) == n, f"needs {n} values like hull_station_from_nose_m",
+                    getattr(self, name))
+        # eq 2.32-2.34: stations lie on the hull, and each loses area over its interval (the hull
+        # narrows towards the tail); a negative loss or diameter would turn the cross-flow lift round.
+        for i, x in enumerate(self.hull_station_from_nose_m):
+            require(f"hull_station_from_nose_m[{i}]", 0 <= finite(f"hull_station_from_nose_m[{i}]", x) <= self.length_m,
+                    "must lie on the hull, in [0, length_m]", x)
+        for name in ("hull_station_area_loss_m2", "hull_station_diameter_m"):
+            for i, v in enumerate(getattr(self, name)):
+                require(f"{name}[{i}]", finite(f"{name}[{i}]", v) >= 0, "must be >= 0", v)
+        if self.inertia_factors is not None:
+            require("inertia_factors", len(self.inertia_factors) == 3, "expected 3 values", self.inertia_factors)
+            require("inertia_factors", all(0 <= finite("inertia_factors", k) <= 1 for k in self.inertia_factors),
+                    "each factor must be in [0, 1]", self.inertia_factors)
+
     @property
     def gas_density_kg_per_m3(self) -> float:
         return GASES_KG_PER_M3[self.gas]
+
+
+# fields that must be > 0 (the other numbers may be zero)
+_POSITIVE = (
+    "hull_mass_kg", "fins_mass_kg", "gondola_mass_kg", "volume_m3", "length_m", "diameter_m",
+    "air_density_kg_per_m3", "gravity_mps2", "fin_semi_span_m", "hull_station_spacing_m",
+    "ground_stiffness_n_per_m", "ground_friction_speed_mps", "fin_end_aft_m",
+)
+_NON_NEGATIVE = (
+    "tether_mass_kg", "ballast_kg", "hull_radius_x_m", "hull_radius_yz_m", "gondola_distance_m",
+    "com_below_cov_m", "fin_radius_x_m", "fin_distance_aft_m", "motor_pitch_arm_m", "motor_yaw_arm_m",
+    "fin_start_aft_m", "fin_efficiency", "fin_body_radius_m", "fin_k44", "nose_to_cov_m",
+    "hull_finite_length_efficiency", "cross_flow_drag_coefficient", "fin_area_m2",
+    "fin_pressure_slope_per_deg", "axial_drag_coefficient", "axial_drag_coefficient_high_alpha",
+    "side_force_slope", "opposing_lift_slope", "ground_damping_ns_per_m", "ground_friction_coefficient",
+    "yaw_damping_nm_s_per_rad",
+)

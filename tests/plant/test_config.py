@@ -170,3 +170,59 @@ def test_a_diverging_run_says_so_in_one_line_and_writes_no_unphysical_row(args, 
     rows = np.loadtxt(out, delimiter=",", skiprows=1)
     assert rows[-1, 0] < t_s and np.all(np.isfinite(rows))
     assert np.all(np.linalg.norm(rows[:, 7:10], axis=1) < 340.0)      # below the speed of sound
+
+
+@pytest.mark.parametrize("override, message", [
+    # a NED sign slip: 20 m up is z = -20; z = +20 starts the gondola 21 m underground, and the
+    # ground spring used to throw the airship 17.7 m north within 5 s
+    ("initial.position_ned_m=[0, 0, 20]", "initial.position_ned_m: the gondola starts 21 m below the ground"),
+    ("initial.position_ned_m=[0, 0, -0.5]", "initial.position_ned_m: the gondola starts 0.5 m below the ground"),
+    ("airship.hull_station_area_loss_m2=[0.452, -0.396, 0.283]",
+     "airship.hull_station_area_loss_m2[1]: must be >= 0, got -0.396"),
+    ("airship.hull_station_diameter_m=[1.065, 0.765, -0.3]", "airship.hull_station_diameter_m[2]: must be >= 0"),
+    ("airship.hull_station_from_nose_m=[6.5, 7.0, 9.0]",
+     "airship.hull_station_from_nose_m[2]: must lie on the hull, in [0, length_m], got 9"),
+])
+def test_non_physical_initial_states_and_hull_stations_are_errors_naming_the_field(override, message):
+    with pytest.raises(ScenarioError) as e:
+        prepare("thesis-sim2-1", overrides=[override])
+    assert message in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_gondola_resting_on_the_ground_or_flying_is_accepted():
+    # r_gc = 1 m: z = -1 rests the gondola on the ground (depth 0); pitched 60 deg it is 0.5 m up
+    for overrides in (["initial.position_ned_m=[0, 0, -1]"],
+                      ["initial.position_ned_m=[0, 0, -0.6]", "initial.pitch_deg=60"],
+                      ["initial.position_ned_m=[0, 0, 5]", "airship.ground_contact=false"]):
+        prepare("thesis-sim2-1", overrides=overrides)
+
+
+def test_the_files_duration_is_checked_even_when_duration_is_given():
+    with pytest.raises(ScenarioError, match='^duration_s: expected a number, got "a"$'):
+        prepare("thesis-sim1", duration_s=10.0, overrides=['duration_s="a"'])
+    with pytest.raises(ScenarioError, match="^duration_s: must be > 0, got -5$"):
+        prepare("thesis-sim1", duration_s=10.0, overrides=["duration_s=-5"])
+
+
+def test_the_dataclasses_check_themselves_when_built_in_python():
+    # the same checks as the scenario path, in __post_init__: a ValueError naming the field
+    from plant.initial import InitialState
+    from plant.parameters import AirshipParams, PlantParams, TetherParams
+    from plant.parameters.checks import ParameterError
+    from plant.plant import Plant
+    cases = [(lambda: AirshipParams(ballast_kg=-1.0), "ballast_kg: must be >= 0, got -1"),
+             (lambda: AirshipParams(hull_station_area_loss_m2=(0.452, -0.1, 0.283)),
+              "hull_station_area_loss_m2[1]: must be >= 0"),
+             (lambda: AirshipParams(length_m=float("nan")), "length_m: must be a finite number, got nan"),
+             (lambda: TetherParams(length_m=0.0), "length_m: must be > 0, got 0"),
+             (lambda: TetherParams(model="rope"), "model: expected one of elastic, thesis, none"),
+             (lambda: InitialState(velocity_body_mps=(0.0, float("inf"), 0.0)),
+              "velocity_body_mps[1]: must be a finite number, got inf"),
+             (lambda: InitialState(position_ned_m=(0.0, 0.0, -20.0), on_ground=True),
+              "position_ned_m: give either a position or on_ground = true, not both"),
+             (lambda: Plant(PlantParams(), initial=InitialState(position_ned_m=(0.0, 0.0, 20.0))),
+              "position_ned_m: the gondola starts 21 m below the ground")]
+    for make, message in cases:
+        with pytest.raises(ParameterError) as e:
+            make()
+        assert str(e.value).startswith(message), str(e.value)
