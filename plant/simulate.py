@@ -73,6 +73,16 @@ def prepare(scenario: str, duration_s: float | None = None, seed: int | None = N
     return Run(plant, thrust, duration_s, data.get("name", scenario))
 
 
+def thrust_changes(thrust, step_s: float) -> list[tuple[int, tuple[float, float]]]:
+    """(grid step n, thrust pair from step n on) for each change of the schedule `thrust`.
+
+    The plant holds its inputs over a step, so a change takes effect at the first grid point at or
+    after its time (a change at 10.52 s acts from 10.55 s on a 50 ms grid). `plant simulate` and the
+    solve_ivp check (plant.validation) both change the thrust here, at the same instant."""
+    steps = sorted({max(0, math.ceil(t / step_s - 1e-9)) for t in thrust.times_s if t != float("-inf")})
+    return [(n, thrust.at(n * step_s + 1e-9 * step_s)) for n in steps]
+
+
 def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
     """Fly `run` and return (and write to the csv.writer `sink`) one row per output sample.
 
@@ -84,8 +94,7 @@ def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
     k = round(steps_per_row)
     if k < 1 or abs(steps_per_row - k) > 1e-9 * steps_per_row:
         raise ScenarioError(f"rate: 1/rate must be a whole number of plant steps ({p.step_s} s), got {rate_hz} Hz")
-    # thrust changes take effect at the first step at or after their time
-    change_steps = sorted({max(0, math.ceil(t / p.step_s - 1e-9)) for t in run.thrust.times_s if t != float("-inf")})
+    changes = thrust_changes(run.thrust, p.step_s)
     n_end = math.floor(run.duration_s / p.step_s + 1e-9)
     rows = []
     n = 0
@@ -106,8 +115,8 @@ def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
                 sink.writerow([f"{v:.6g}" if isinstance(v, float) else v for v in row])
         if n >= n_end:
             break
-        while ci < len(change_steps) and change_steps[ci] <= n:
-            p.set_thrust(*run.thrust.at(change_steps[ci] * p.step_s + 1e-9 * p.step_s))
+        while ci < len(changes) and changes[ci][0] <= n:
+            p.set_thrust(*changes[ci][1])
             ci += 1
         try:
             p.step()

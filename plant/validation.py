@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 
 from plant.dynamics.equations import make_derivative
 from plant.plant import DEFAULT_STEP_S
-from plant.simulate import prepare
+from plant.simulate import prepare, thrust_changes
 
 
 def compare_with_solve_ivp(scenario: str, duration_s: float | None = None, step_s: float = DEFAULT_STEP_S,
@@ -22,25 +22,29 @@ def compare_with_solve_ivp(scenario: str, duration_s: float | None = None, step_
     samples = np.arange(1, t_end + 1, dtype=float)
 
     s0 = np.array(plant.state)
+    # Both sides change the thrust at the same grid instant (simulate.thrust_changes): the plant
+    # holds an input over a step, so a change at 10.5 s on a 1 s sample grid or at 10.52 s on a
+    # 50 ms step acts from the next grid point, and solve_ivp's pieces start there too.
+    changes = [(n * step_s, pair) for n, pair in thrust_changes(thrust, step_s) if 0 < n * step_s < t_end]
     t0 = time.perf_counter()
     rk = []
-    n_step = round(1.0 / step_s)
-    change = [t for t in thrust.times_s if t > 0]
-    for t in samples:
-        while change and change[0] <= plant.t_s + 1e-12:
-            plant.set_thrust(*thrust.at(change.pop(0)))
-        if plant.t_s == 0.0:
-            plant.set_thrust(*thrust.at(0.0))
+    plant.set_thrust(*thrust.at(1e-9 * step_s))           # the value from step 0 on
+    events = sorted([(t, 1, None) for t in samples] + [(t, 0, pair) for t, pair in changes],
+                    key=lambda e: (e[0], e[1]))
+    for t, is_sample, pair in events:
         plant.advance_to(t)
-        rk.append(plant.state)
+        if is_sample:
+            rk.append(plant.state)
+        else:
+            plant.set_thrust(*pair)
     rk_wall = time.perf_counter() - t0
 
-    # solve_ivp piecewise between thrust changes (inputs held, as in the plant)
-    edges = [0.0] + [t for t in thrust.times_s if 0 < t < t_end] + [float(t_end)]
+    # solve_ivp piecewise between the same change instants (inputs held, as in the plant)
+    edges = [0.0] + [t for t, _ in changes] + [float(t_end)]
+    pairs = [thrust.at(1e-9 * step_s)] + [pair for _, pair in changes]
     t0 = time.perf_counter()
     ref, nfev, s = [], 0, s0
-    for a, b in zip(edges, edges[1:]):
-        t1, t2 = thrust.at(a)
+    for (a, b), (t1, t2) in zip(zip(edges, edges[1:]), pairs):
         inside = samples[(samples > a) & (samples <= b)]
         t_eval = inside if inside.size and inside[-1] == b else np.append(inside, b)
         sol = solve_ivp(lambda t, y: f(y, t1, t2, *wind.velocity_ned(t, -y[2])), (a, b), s,

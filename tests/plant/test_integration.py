@@ -20,6 +20,20 @@ def test_rk4_at_the_default_step_matches_solve_ivp(name, tol_m):
     assert r["max_attitude_error_rad"] < tol_m
 
 
+@pytest.mark.parametrize("change_s", [10.5, 10.52])
+def test_a_thrust_step_between_whole_seconds_changes_both_sides_at_the_same_instant(change_s, tmp_path):
+    # 2 N on each motor from 10.5 s (off the 1 s sample grid) or 10.52 s (off the 50 ms step grid:
+    # the plant applies it from 10.55 s). Applied at different instants, the two sides differed by
+    # 0.44 m; applied at the same grid point the step is a kink RK4 steps over exactly (inputs held
+    # over a step), leaving the smooth-case error, 1e-7 m (same 1e-5 m bound and margin as above).
+    f = tmp_path / "step.toml"
+    f.write_text('[wind]\nspeed_mps = 2.0\n[[thrust.steps]]\nt_s = 0.0\nmotor1_n = 0.0\nmotor2_n = 0.0\n'
+                 f'[[thrust.steps]]\nt_s = {change_s}\nmotor1_n = 2.0\nmotor2_n = 2.0\n')
+    r = compare_with_solve_ivp(str(f), 20.0)
+    assert r["max_position_error_m"] < 1e-5
+    assert r["max_velocity_error_mps"] < 1e-5
+
+
 def test_advance_to_stops_on_the_last_grid_point_at_or_before_t():
     p = Plant(step_s=0.05)
     p.advance_to(0.12)
