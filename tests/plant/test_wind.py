@@ -91,3 +91,36 @@ def test_one_minus_cosine_gust_shape():
 def test_composite_wind_is_the_sum_of_its_components():
     c = CompositeWind([ConstantWind(2.0, 0.0), OneMinusCosineGust(0.0, 2.0, 1.0, 90.0)])
     assert c.velocity_ned(1.0, 0) == pytest.approx((-2.0, -1.0, 0.0))
+
+
+def test_dryden_lateral_and_vertical_autocorrelations_have_the_mil_f_8785c_form():
+    # MIL-F-8785C's v and w spectra, sigma^2 L/(pi V) (1 + 3 (L w/V)^2) / (1 + (L w/V)^2)^2, have
+    # the autocorrelation sigma^2 e^-xi (1 - xi/2), xi = V tau / L: it crosses zero at xi = 2 and
+    # is 0.184 at xi = 1 (a first-order filter, e.g. sqrt(3) -> 1 in the numerator, gives e^-xi,
+    # 0.368 and 0.135; a 10x longer time constant gives 0.9 at xi = 1). L_v = L_u, L_w = h.
+    # V = 20 m/s makes L_v/V 5.8 s and L_w/V 1 s; 30,000 s is ~2600 independent stretches of v, so a
+    # correlation's standard error is ~0.02 (measured within 0.02 over seeds 3-5): 0.06 is 3 sigma.
+    v_mean, dt = 20.0, 0.1
+    d = DrydenTurbulence(v_mean, 0.0, seed=4, sample_s=dt)
+    x = np.array([d._samples[k] for k in range(300_000)])
+    for j, length_m in ((1, d.scales["L_u_m"]), (2, d.scales["L_w_m"])):
+        s = x[:, j] - x[:, j].mean()
+        for xi in (0.5, 1.0, 2.0, 3.0):
+            lag = int(round(xi * length_m / v_mean / dt))
+            xi_lag = lag * dt * v_mean / length_m
+            rho = np.mean(s[:-lag] * s[lag:]) / s.var()
+            assert rho == pytest.approx(math.exp(-xi_lag) * (1.0 - xi_lag / 2.0), abs=0.06), (j, xi)
+
+
+def test_gust_and_turbulence_blow_the_way_they_say():
+    # a gust from the east blows west (NED east < 0); its vertical part is positive down
+    g = OneMinusCosineGust(start_s=0.0, duration_s=4.0, amplitude_mps=3.0, from_deg=90.0, down_amplitude_mps=1.0)
+    assert g.velocity_ned(2.0, 0) == pytest.approx((0.0, -3.0, 1.0), abs=1e-12)
+    g_up = OneMinusCosineGust(start_s=0.0, duration_s=4.0, amplitude_mps=0.0, down_amplitude_mps=-0.5)
+    assert g_up.velocity_ned(1.0, 0)[2] == pytest.approx(-0.25)        # an updraft, half-way up the 1-cos
+    # Dryden's u is along the mean wind, v to its right, w down: from the east, u blows west,
+    # v north (right of a westward wind), w down
+    d = DrydenTurbulence(4.0, 90.0, seed=1)
+    for t in (3.0, 17.3):
+        u, v, w = d.components(t)
+        assert d.velocity_ned(t, 20.0) == pytest.approx((v, -u, w), abs=1e-12)
