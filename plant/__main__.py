@@ -26,11 +26,17 @@ def main(argv=None) -> int:
     sim.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                      help="override a scenario value, e.g. --set tether.length_m=10")
     sub.add_parser("scenarios", help="list the named scenarios")
-    from plant.serve import add_parser as add_serve_parser
-    add_serve_parser(sub)
+    sv = sub.add_parser("serve", help="serve the plant over the lockstep plant link (stdio or a pty)")
+    sv.add_argument("--scenario", required=True, help="a named scenario or a TOML file")
+    sv.add_argument("--seed", type=int, help="seed for the random wind (default: the scenario's)")
+    sv.add_argument("--step", type=float, default=DEFAULT_STEP_S, help=f"RK4 step, s (default {DEFAULT_STEP_S})")
+    sv.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="override a scenario value (the same overrides as the client's)")
+    sv.add_argument("--pty", action="store_true",
+                    help='serve on a new pseudo-terminal and print {"plant": PATH}; default stdin/stdout')
     args = ap.parse_args(argv)
     if args.command == "serve":
-        from plant.serve import main_serve
+        from plant.serve import main_serve       # only serve needs the plant link (protocol/)
         return main_serve(args)
     if args.command == "scenarios":
         print("\n".join(named_scenarios()))

@@ -29,7 +29,7 @@ import zlib
 
 from plant.config import ScenarioError, apply_overrides, plant_from_scenario, scenario_path
 from plant.config.files import parse_scenario, read_scenario_bytes
-from plant.plant import DEFAULT_STEP_S, Plant
+from plant.plant import Plant
 from protocol import plantlink
 
 __all__ = ["PlantServer", "main_serve"]
@@ -151,13 +151,3 @@ def main_serve(args) -> int:
     except KeyboardInterrupt:
         return 0
 
-
-def add_parser(sub) -> None:
-    sv = sub.add_parser("serve", help="serve the plant over the lockstep plant link (stdio or a pty)")
-    sv.add_argument("--scenario", required=True, help="a named scenario or a TOML file")
-    sv.add_argument("--seed", type=int, help="seed for the random wind (default: the scenario's)")
-    sv.add_argument("--step", type=float, default=DEFAULT_STEP_S, help=f"RK4 step, s (default {DEFAULT_STEP_S})")
-    sv.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
-                    help="override a scenario value (the same overrides as the client's)")
-    sv.add_argument("--pty", action="store_true",
-                    help='serve on a new pseudo-terminal and print {"plant": PATH}; default stdin/stdout')

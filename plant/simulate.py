@@ -83,20 +83,24 @@ def thrust_changes(thrust, step_s: float) -> list[tuple[int, tuple[float, float]
     return [(n, thrust.at(n * step_s + 1e-9 * step_s)) for n in steps]
 
 
-def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
-    """Fly `run` and return (and write to the csv.writer `sink`) one row per output sample.
+def trajectory(run: Run, rate_hz: float):
+    """Fly `run`, yielding one row (COLUMNS) per output sample as it is reached; nothing is kept.
 
-    Raises PlantDiverged at the first row whose state is not finite or not physical; the rows
-    before it have been written."""
+    The rate is checked at once (ScenarioError). Iterating raises PlantDiverged at the first row
+    whose state is not finite or not physical; the rows before it have been yielded."""
     p = run.plant
-    tip_m = 0.5 * p.params.airship.length_m
     steps_per_row = 1.0 / (rate_hz * p.step_s)
     k = round(steps_per_row)
     if k < 1 or abs(steps_per_row - k) > 1e-9 * steps_per_row:
         raise ScenarioError(f"rate: 1/rate must be a whole number of plant steps ({p.step_s} s), got {rate_hz} Hz")
+    return _rows(run, k)
+
+
+def _rows(run: Run, k: int):
+    p = run.plant
+    tip_m = 0.5 * p.params.airship.length_m
     changes = thrust_changes(run.thrust, p.step_s)
     n_end = math.floor(run.duration_s / p.step_s + 1e-9)
-    rows = []
     n = 0
     p.set_thrust(*run.thrust.at(0.0))
     ci = 0
@@ -107,14 +111,11 @@ def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
             if not (math.sqrt(u * u + v * v + w * w) < SPEED_OF_SOUND_MPS
                     and max(map(abs, tr.rates_body_rps)) * tip_m < SPEED_OF_SOUND_MPS):
                 raise PlantDiverged(tr.t_s, p.step_s)
-            row = [tr.t_s, *tr.position_ned_m, math.degrees(tr.roll_rad), math.degrees(tr.pitch_rad),
+            yield [tr.t_s, *tr.position_ned_m, math.degrees(tr.roll_rad), math.degrees(tr.pitch_rad),
                    tr.heading_deg, *tr.velocity_body_mps, *tr.rates_body_rps, tr.tether_tension_n,
                    *tr.wind_ned_mps, *tr.thrust_n, int(tr.on_ground)]
-            rows.append(row)
-            if sink is not None:
-                sink.writerow([f"{v:.6g}" if isinstance(v, float) else v for v in row])
         if n >= n_end:
-            break
+            return
         while ci < len(changes) and changes[ci][0] <= n:
             p.set_thrust(*changes[ci][1])
             ci += 1
@@ -123,11 +124,21 @@ def simulate(run: Run, rate_hz: float, sink=None) -> list[list]:
         except FloatingPointError:
             raise PlantDiverged((n + 1) * p.step_s, p.step_s) from None
         n += 1
-    return rows
+
+
+def simulate(run: Run, rate_hz: float) -> list[list]:
+    """Every row of trajectory(run, rate_hz), as a list (for tests and short runs)."""
+    return list(trajectory(run, rate_hz))
 
 
 def write_csv(run: Run, path: str, rate_hz: float) -> int:
+    """Stream the trajectory to the CSV file `path`, row by row; returns the number of rows."""
+    rows = trajectory(run, rate_hz)          # a bad rate fails here, before the file is made
+    n = 0
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(COLUMNS)
-        return len(simulate(run, rate_hz, w))
+        for row in rows:
+            w.writerow([f"{v:.6g}" if isinstance(v, float) else v for v in row])
+            n += 1
+    return n

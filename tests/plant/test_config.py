@@ -226,3 +226,54 @@ def test_the_dataclasses_check_themselves_when_built_in_python():
         with pytest.raises(ParameterError) as e:
             make()
         assert str(e.value).startswith(message), str(e.value)
+
+
+class _StillPlant:
+    """A stand-in with the Plant's interface whose truth costs nothing, so that write_csv's own
+    memory can be traced over many rows (tracemalloc makes the real derivative 100x slower)."""
+
+    def __init__(self):
+        from plant import PlantParams, Truth
+        self.params, self.step_s, self._n = PlantParams(), 0.05, 0
+        z3 = (0.0, 0.0, 0.0)
+        self._truth = Truth(0.0, z3, z3, 0.0, 0.0, 0.0, z3, z3, z3, z3, z3, z3, 0.0, False)
+
+    def set_thrust(self, motor1_n, motor2_n):
+        pass
+
+    def step(self):
+        self._n += 1
+
+    def truth(self):
+        return self._truth
+
+
+def test_write_csv_streams_its_rows_and_keeps_none_in_memory(tmp_path):
+    import tracemalloc
+    from plant.config import thrust_from_table
+    from plant.simulate import Run, write_csv
+    peaks = []
+    for rows in (1_000, 10_000):
+        run = Run(_StillPlant(), thrust_from_table({}), (rows - 1) * 0.05, "still")
+        tracemalloc.start()
+        assert write_csv(run, str(tmp_path / "o.csv"), 20.0) == rows
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    # Keeping the rows costs ~0.6 kB each (20 Python numbers and a list): 6 MB for 10,000. Streamed,
+    # the peak is the file buffer and one row, the same for 1,000 rows as for 10,000 (measured
+    # equal to within a few kB); 100 kB allows for the allocator's noise.
+    assert peaks[1] - peaks[0] < 100_000, peaks
+    lines = (tmp_path / "o.csv").read_text().splitlines()
+    assert len(lines) == 10_001 and lines[0].startswith("t_s,x_m,")
+
+
+@pytest.mark.parametrize("command", [["scenarios"], ["simulate", "--scenario", "thesis-sim1", "--duration", "1"]])
+def test_only_serve_imports_the_plant_link(command, tmp_path):
+    # plant/ may import protocol/ only for serve; the other subcommands should not load it
+    args = command + (["--csv", str(tmp_path / "o.csv")] if command[0] == "simulate" else [])
+    code = ("import sys; from plant.__main__ import main; main(%r); "
+            "print(sorted(m for m in sys.modules if m == 'protocol' or m.startswith(('protocol.', 'plant.serve'))))"
+            % (args,))
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-1] == "[]"
