@@ -91,9 +91,10 @@ class AirshipParams:
     # --- yaw damping the chapter 2 terms leave out (not in the thesis's model) ---
     # A linear yaw moment -N_r r. In a pure rotation the hull's cross-flow terms (eq 2.29-2.40,
     # taken at the COV) see no flow and only the fins' quadratic force damps the spin, so a
-    # 1.8 Nm pulse of 6 s leaves the model coasting through 160 deg where the real airship
-    # turned 34 (table 5.1). 0 keeps chapter 2's model; the closed-loop scenarios use the value
-    # fitted to table 5.1 (docs/closed-loop.md).
+    # 1.8 Nm pulse of 6 s leaves the model coasting through 126 deg by 60 s (163 by 120 s, and
+    # on) where the real airship turned 34 (table 5.1; docs/plant.md, deviation 13). 0 keeps
+    # chapter 2's model; the closed-loop scenarios use the value fitted to table 5.1
+    # (docs/closed-loop.md).
     yaw_damping_nm_s_per_rad: float = 0.0
 
     aero: AeroSwitches = field(default_factory=AeroSwitches)
