@@ -12,6 +12,21 @@ from plant.plant import DEFAULT_STEP_S
 from plant.simulate import prepare, thrust_changes
 
 
+def attitude_error_rad(q: np.ndarray, q_ref: np.ndarray) -> np.ndarray:
+    """The angle of the rotation from q_ref to q (rows of scalar-first quaternions, any norm).
+
+    2 atan2(|vector part|, |scalar part|) of q_err = conj(q_ref) q: exact down to the last bit,
+    where 2 arccos(|q . q_ref|) cannot resolve angles below ~3e-8 rad (arccos near 1 is flat:
+    1 - cos(x/2) drops below the float spacing of 1)."""
+    q = q / np.linalg.norm(q, axis=1)[:, None]
+    q_ref = q_ref / np.linalg.norm(q_ref, axis=1)[:, None]
+    a0, av = q_ref[:, 0], q_ref[:, 1:]
+    b0, bv = q[:, 0], q[:, 1:]
+    scalar = a0 * b0 + np.sum(av * bv, axis=1)
+    vector = a0[:, None] * bv - b0[:, None] * av - np.cross(av, bv)
+    return 2.0 * np.arctan2(np.linalg.norm(vector, axis=1), np.abs(scalar))
+
+
 def compare_with_solve_ivp(scenario: str, duration_s: float | None = None, step_s: float = DEFAULT_STEP_S,
                            rtol: float = 1e-9, atol: float = 1e-9) -> dict:
     run = prepare(scenario, duration_s, step_s=step_s)
@@ -56,13 +71,10 @@ def compare_with_solve_ivp(scenario: str, duration_s: float | None = None, step_
         s = sol.y[:, -1]
     ivp_wall = time.perf_counter() - t0
     rk, ref = np.array(rk), np.array(ref)
-    q_ref = ref[:, 3:7] / np.linalg.norm(ref[:, 3:7], axis=1)[:, None]
-    # attitude error: the angle between the two quaternions
-    dots = np.clip(np.abs(np.sum(rk[:, 3:7] * q_ref, axis=1)), 0.0, 1.0)
     return {
         "scenario": scenario, "duration_s": float(t_end), "step_s": step_s,
         "max_position_error_m": float(np.max(np.linalg.norm(rk[:, :3] - ref[:, :3], axis=1))),
-        "max_attitude_error_rad": float(np.max(2.0 * np.arccos(dots))),
+        "max_attitude_error_rad": float(np.max(attitude_error_rad(rk[:, 3:7], ref[:, 3:7]))),
         "max_velocity_error_mps": float(np.max(np.abs(rk[:, 7:10] - ref[:, 7:10]))),
         "rk4_wall_s": rk_wall, "solve_ivp_wall_s": ivp_wall, "solve_ivp_nfev": nfev,
     }

@@ -75,3 +75,20 @@ def test_bad_inputs_are_refused_with_a_clear_message():
         Plant(step_s=0.0)
     with pytest.raises(ValueError, match="finite"):
         Plant().set_thrust(float("nan"), 0.0)
+
+
+@pytest.mark.parametrize("angle_rad", [1e-12, 1e-9, 3e-8, 1e-4, 2.5])
+def test_attitude_error_resolves_angles_far_below_the_arccos_floor(angle_rad):
+    # 2 arccos(|q . q_ref|) returns 0 or 3e-8 rad for anything below ~3e-8 rad (arccos is flat at
+    # 1); the vector-part form is exact to rounding, ~1e-16 relative to the quaternion, so an
+    # angle of 1e-12 is resolved to 1e-4 of itself.
+    from scipy.spatial.transform import Rotation
+    from plant.validation import attitude_error_rad
+    ref = Rotation.from_euler("zyx", [0.7, -0.2, 0.3])
+    axis = np.array([0.3, -0.8, 0.5]) / np.linalg.norm([0.3, -0.8, 0.5])
+    turned = ref * Rotation.from_rotvec(angle_rad * axis)
+    as_scalar_first = lambda r: np.roll(r.as_quat(), 1)[None, :]        # noqa: E731
+    # -q is the same attitude as q: the error must not see the sign
+    for sign in (1.0, -1.0):
+        err = attitude_error_rad(sign * as_scalar_first(turned), as_scalar_first(ref))[0]
+        assert err == pytest.approx(angle_rad, rel=1e-4, abs=1e-15)
