@@ -6,6 +6,7 @@ python -m plant serve --scenario FILE [--seed N] [--step S] [--set ...] [--pty]
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from plant.config import ScenarioError, named_scenarios
@@ -25,21 +26,26 @@ def main(argv=None) -> int:
     sim.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                      help="override a scenario value, e.g. --set tether.length_m=10")
     sub.add_parser("scenarios", help="list the named scenarios")
-    from plant.serve import add_parser as add_serve_parser
-    add_serve_parser(sub)
+    sv = sub.add_parser("serve", help="serve the plant over the lockstep plant link (stdio or a pty)")
+    sv.add_argument("--scenario", required=True, help="a named scenario or a TOML file")
+    sv.add_argument("--seed", type=int, help="seed for the random wind (default: the scenario's)")
+    sv.add_argument("--step", type=float, default=DEFAULT_STEP_S, help=f"RK4 step, s (default {DEFAULT_STEP_S})")
+    sv.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="override a scenario value (the same overrides as the client's)")
+    sv.add_argument("--pty", action="store_true",
+                    help='serve on a new pseudo-terminal and print {"plant": PATH}; default stdin/stdout')
     args = ap.parse_args(argv)
     if args.command == "serve":
-        from plant.serve import main_serve
+        from plant.serve import main_serve       # only serve needs the plant link (protocol/)
         return main_serve(args)
     if args.command == "scenarios":
         print("\n".join(named_scenarios()))
         return 0
-    from plant.simulate import prepare, write_csv
+    from plant.simulate import PlantDiverged, prepare, write_csv
     try:
-        if args.rate <= 0:
-            raise ScenarioError(f"--rate: must be > 0, got {args.rate}")
-        if args.step <= 0:
-            raise ScenarioError(f"--step: must be > 0, got {args.step}")
+        for flag, value in (("--duration", args.duration), ("--step", args.step), ("--rate", args.rate)):
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ScenarioError(f"{flag}: must be a finite number > 0, got {value:g}")
         run = prepare(args.scenario, args.duration, args.seed, args.set, args.step)
         n = write_csv(run, args.csv, args.rate)
     except ScenarioError as e:
@@ -48,6 +54,9 @@ def main(argv=None) -> int:
     except OSError as e:
         print(f"error: {args.csv}: {e.strerror}", file=sys.stderr)
         return 2
+    except PlantDiverged as e:
+        print(f"error: {e}; {args.csv} holds the rows before t = {e.t_s:g} s", file=sys.stderr)
+        return 3
     print(f"{run.name}: {run.duration_s:g} s simulated, {n} rows -> {args.csv}")
     return 0
 
