@@ -33,6 +33,7 @@ import subprocess
 import sys
 import tarfile
 import time
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -173,7 +174,12 @@ def main(argv=None) -> int:
     ap.add_argument("--only", help="comma-separated labels (scenario names or extras' labels)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--no-extras", action="store_true")
-    ap.add_argument("--work", default=os.path.join("/tmp", f"check_identical_{os.getuid()}"))
+    # one work folder per checkout: two worktrees checking at once must not share run folders
+    # (the reference trees are cached per revision inside it)
+    tree_id = zlib.crc32(os.path.realpath(ROOT).encode())
+    ap.add_argument("--work", default=os.path.join(
+        "/tmp", f"check_identical_{os.getuid()}_{tree_id:08x}"),
+        help="where reference trees and runs go (default: one folder per checkout under /tmp)")
     args = ap.parse_args(argv)
 
     try:
