@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import math
 import pathlib
-import tomllib
 import zlib
 from dataclasses import dataclass, field
-from importlib import resources
 
 from plant.config import ScenarioError, apply_overrides
+from plant.config.files import find_scenario, parse_scenario, read_scenario_bytes, scenarios_in
 
 __all__ = ["Scenario", "load_scenario", "scenario_from_dict", "named_scenarios", "scenario_file",
            "TOP_LEVEL", "SECTIONS", "ScenarioError"]
@@ -56,25 +55,14 @@ def _describe(v) -> str:
     return f'"{v}"' if isinstance(v, str) else repr(v)
 
 
-def _builtin_dir():
-    return resources.files("firmware_emu") / "scenarios"
-
-
 def named_scenarios() -> list[str]:
     """The built-in scenarios (firmware_emu/scenarios/*.toml, package data)."""
-    return sorted(p.name[:-5] for p in _builtin_dir().iterdir() if p.name.endswith(".toml"))
+    return scenarios_in("firmware_emu")
 
 
 def scenario_file(name_or_file: str) -> pathlib.Path:
     """A built-in scenario's file, or the file given."""
-    f = _builtin_dir() / f"{name_or_file}.toml"
-    if f.is_file():
-        return pathlib.Path(str(f))
-    p = pathlib.Path(name_or_file)
-    if p.is_file():
-        return p
-    raise ScenarioError(f"scenario: no file or built-in scenario {name_or_file!r} "
-                        f"(built-in: {', '.join(named_scenarios())})")
+    return find_scenario(name_or_file, "firmware_emu", "built-in")
 
 
 def load_scenario(name_or_file: str, overrides: list[str] | tuple[str, ...] = (), *,
@@ -84,12 +72,8 @@ def load_scenario(name_or_file: str, overrides: list[str] | tuple[str, ...] = ()
     `duration_s` and `seed` (the command line's --duration and --seed) replace the file's.
     """
     path = scenario_file(name_or_file)
-    raw = path.read_bytes()
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ScenarioError(f"scenario {path}: not valid TOML: {e}") from None
-    data = apply_overrides(data, list(overrides))
+    raw = read_scenario_bytes(path)         # the plant's readers: one message for a bad file
+    data = apply_overrides(parse_scenario(path, raw), list(overrides))
     return scenario_from_dict(data, duration_s=duration_s, seed=seed, path=path,
                               overrides=tuple(overrides), source_crc32=zlib.crc32(raw),
                               default_name=path.stem)

@@ -9,21 +9,32 @@ from importlib import resources
 from plant.config.errors import ScenarioError
 
 
-def named_scenarios() -> list[str]:
-    d = resources.files("plant") / "scenarios"
+def scenarios_in(package: str) -> list[str]:
+    """The names of the scenarios shipped in `package`/scenarios/*.toml (package data)."""
+    d = resources.files(package) / "scenarios"
     return sorted(p.name[:-5] for p in d.iterdir() if p.name.endswith(".toml"))
 
 
-def scenario_path(name_or_file: str) -> pathlib.Path:
-    """A named scenario's file inside the package, or the path given."""
-    f = resources.files("plant") / "scenarios" / f"{name_or_file}.toml"
+def find_scenario(name_or_file: str, package: str, kind: str = "named") -> pathlib.Path:
+    """A scenario shipped in `package` by name, else the file given, else a ScenarioError
+    listing the `kind` ("named", "built-in") scenarios there are."""
+    f = resources.files(package) / "scenarios" / f"{name_or_file}.toml"
     if f.is_file():
         return pathlib.Path(str(f))
     p = pathlib.Path(name_or_file)
     if p.is_file():
         return p
-    raise ScenarioError(f"scenario: no file or named scenario {name_or_file!r} "
-                        f"(named: {', '.join(named_scenarios())})")
+    raise ScenarioError(f"scenario: no file or {kind} scenario {name_or_file!r} "
+                        f"({kind}: {', '.join(scenarios_in(package))})")
+
+
+def named_scenarios() -> list[str]:
+    return scenarios_in("plant")
+
+
+def scenario_path(name_or_file: str) -> pathlib.Path:
+    """A named scenario's file inside the package, or the path given."""
+    return find_scenario(name_or_file, "plant", "named")
 
 
 def read_scenario_bytes(path: pathlib.Path) -> bytes:

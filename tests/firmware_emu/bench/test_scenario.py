@@ -191,3 +191,16 @@ def test_device_seeds_are_stable_distinct_and_fit_63_bits():
     assert all(0 <= x < 2 ** 63 for x in seeds)
     with pytest.raises(ValueError, match="scenario_seed"):
         device_seed(-1, "gyro")
+
+
+def test_a_scenario_file_that_is_not_utf8_or_unreadable_is_one_line_naming_it(tmp_path):
+    """airship-emu reads scenario files through the plant's readers, so a binary file or a
+    folder is the same one-line error as in `plant simulate`, not a decode traceback."""
+    f = tmp_path / "binary.toml"
+    f.write_bytes(b"name = 'x'\n\xff\xfe\x00")
+    with pytest.raises(ScenarioError, match=r"not valid TOML: not UTF-8 text \(byte 11\)"):
+        load_scenario(str(f))
+    d = tmp_path / "folder.toml"
+    d.mkdir()
+    with pytest.raises(ScenarioError, match="no file or built-in scenario"):
+        load_scenario(str(d))
