@@ -145,18 +145,10 @@ def export(argv: list[str]) -> int:
     ap.add_argument("--csv", required=True, metavar="DIR", help="folder for the CSV files")
     args = ap.parse_args(argv)
     from groundstation.flightlog.csv_export import export_csv
-    from groundstation.flightlog.replay import NotAFlightLog
-    data = _read_log("export", args.log)
-    if data is None:
+    done = _write_from_log("export", args.log, args.csv, export_csv)
+    if done is None:
         return EXIT_USAGE
-    try:
-        report = export_csv(args.log, args.csv, data=data)
-    except NotAFlightLog as exc:     # what --log refuses too: nothing to export, say so
-        print(f"airship-gs export: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    except OSError as exc:           # the log was read: this is the CSV folder or a file in it
-        _cannot("export", "write", exc, args.csv)
-        return EXIT_USAGE
+    report, _ = done
     for path, rows in report.files.items():
         print(f"{path}: {rows} rows")
     for line in report.damage:
@@ -171,23 +163,32 @@ def plot(argv: list[str]) -> int:
     ap.add_argument("--out", required=True, metavar="DIR", help="folder for the PNG files")
     args = ap.parse_args(argv)
     from groundstation.flightlog.plots import plot_log
-    from groundstation.flightlog.replay import NotAFlightLog
-    data = _read_log("plot", args.log)
-    if data is None:
+    done = _write_from_log("plot", args.log, args.out, plot_log)
+    if done is None:
         return EXIT_USAGE
-    try:
-        paths = plot_log(args.log, args.out, data=data)
-    except NotAFlightLog as exc:     # what --log refuses too: nothing to plot, say so
-        print(f"airship-gs plot: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    except OSError as exc:           # the log was read: this is the PNG folder or a file in it
-        _cannot("plot", "write", exc, args.out)
-        return EXIT_USAGE
+    paths, data = done
     for path in paths:
         print(path)
     for line in data.damage():
         print(f"airship-gs plot: warning: {line}", file=sys.stderr)
     return 0
+
+
+def _write_from_log(command: str, log: str, out_dir: str, write):
+    """`write(log, out_dir, data=...)`'s result and the log's FlightData, or None after one line
+    saying why not: an unreadable log, a file that is not a flight log (what --log refuses too:
+    nothing to write), or a failure to write into `out_dir` (the log was read by then)."""
+    from groundstation.flightlog.replay import NotAFlightLog
+    data = _read_log(command, log)
+    if data is None:
+        return None
+    try:
+        return write(log, out_dir, data=data), data
+    except NotAFlightLog as exc:
+        print(f"airship-gs {command}: {exc}", file=sys.stderr)
+    except OSError as exc:
+        _cannot(command, "write", exc, out_dir)
+    return None
 
 
 def _read_log(command: str, path: str):
