@@ -80,7 +80,11 @@ class PlantLinkClient:
     def _write(self, data: bytes) -> None:
         view = memoryview(data)
         while view:
-            n = os.write(self.fd_out, view)
+            try:
+                n = os.write(self.fd_out, view)
+            except OSError as e:    # a dead plant: EPIPE on a pipe, EIO on a pty whose end closed
+                raise PlantLinkError(f"plant link: write failed (the plant is gone?): "
+                                     f"{e.strerror or e}") from None
             view = view[n:]
         self.bytes_out += len(data)
 

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from firmware_emu.bench.lockstep import Lockstep, step_cycles_for
-from firmware_emu.bench.plant_driver import InProcessPlant, PlantLinkClient, PtyPlant
+from firmware_emu.bench.plant_driver import InProcessPlant, PlantLinkClient, PlantLinkError, PtyPlant
 from firmware_emu.bench.scenario import load_scenario
 from firmware_emu.bench.truth_feed import TruthFeed
 from firmware_emu.mcu.scheduler import Scheduler
@@ -118,6 +118,26 @@ def test_plant_link_over_stdio_gives_the_in_process_trajectory_bit_for_bit():
     finally:
         proc.stdin.close()
         assert proc.wait(timeout=10) == 0, "the server exits cleanly at end of input"
+        proc.stdout.close()
+
+
+def test_a_plant_that_died_between_steps_is_a_plant_link_error_not_an_os_error():
+    # Killed after a TRUTH, the plant is gone when the next STEP is written: the write fails
+    # (EPIPE here, EIO on a pty), which must be the link's error, so that `run` writes what ran
+    # and says one line (exit 1), not a usage error reading ': Input/output error' (exit 2).
+    s = load_scenario("checkout")
+    proc = subprocess.Popen([sys.executable, "-m", "plant", "serve", "--scenario", str(s.path),
+                             "--seed", str(s.seed), "--step", "0.02"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+    try:
+        client = PlantLinkClient(proc.stdout.fileno(), proc.stdin.fileno(), s.source_crc32, timeout_s=20)
+        client.step(0.02, 0.0, 0.0)
+        proc.kill()
+        proc.wait(timeout=10)
+        with pytest.raises(PlantLinkError, match="plant link: (write failed|the plant closed)"):
+            client.step(0.04, 0.0, 0.0)      # no reader left: the write fails at once
+    finally:
+        proc.stdin.close()
         proc.stdout.close()
 
 
