@@ -111,7 +111,10 @@ def _main(argv) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except OSError as e:
-        print(f"error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        if e.filename is None:      # not a file that was asked for: a failure while running
+            print(f"error: {e.strerror or e}", file=sys.stderr)
+            return 1
+        print(f"error: {e.filename}: {e.strerror or e}", file=sys.stderr)
         return 2
     except PlantLinkError as e:     # the plant would not start, or went away mid-run (the
         print(f"error: {e}", file=sys.stderr)      # outputs of what ran are written by then)
