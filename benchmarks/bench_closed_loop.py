@@ -28,7 +28,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from profile_packages import profile_run        # noqa: E402
+from profile_packages import print_profile, profile_run        # noqa: E402
 from bench_gondola import plant_alone, thesis_load          # noqa: E402
 
 from firmware_emu.bench.bench import Bench                 # noqa: E402
@@ -96,15 +96,7 @@ def main(argv=None):
     if args.no_profile:
         return 0
     totals, top = profile_by_package(load_scenario(args.scenario, duration_s=args.profile_s), args.log)
-    whole = sum(totals.values())
-    print(f"where the time goes (cProfile of {args.profile_s:g} virtual s{' with the log' if args.log else ''}; "
-          f"own time, builtins charged to their callers; profiling inflates the total):")
-    for pkg, t in sorted(totals.items(), key=lambda kv: -kv[1]):
-        print(f"  {pkg:13s} {t:7.2f} s  {t / whole:6.1%}")
-    print("top functions by own time:")
-    for func, (cc, nc, tt, ct, _) in top:
-        name = os.path.relpath(func[0]) if func[0].startswith("/") else func[0]
-        print(f"  {tt:6.2f} s {nc:9d} calls  {name}:{func[1]}({func[2]})")
+    print_profile(totals, top, f"{args.profile_s:g} virtual s{' with the log' if args.log else ''}")
     return 0
 
 

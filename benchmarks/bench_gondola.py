@@ -26,7 +26,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from profile_packages import profile_run        # noqa: E402
+from profile_packages import print_profile, profile_run        # noqa: E402
 from thesis_load import build as build_thesis_load         # noqa: E402
 
 from firmware_emu.bench.bench import Bench               # noqa: E402
@@ -97,15 +97,7 @@ def main(argv=None):
         return 0
     ps = load_scenario(args.scenario, duration_s=args.profile_s)
     totals, top = profile_by_package(ps, args.plant)
-    whole = sum(totals.values())
-    print(f"where the time goes (cProfile of {args.profile_s:g} virtual s; own time, builtins "
-          f"charged to their callers; profiling inflates the total):")
-    for pkg, t in sorted(totals.items(), key=lambda kv: -kv[1]):
-        print(f"  {pkg:9s} {t:7.2f} s  {t / whole:6.1%}")
-    print("top functions by own time:")
-    for func, (cc, nc, tt, ct, _) in top:
-        print(f"  {tt:6.2f} s {nc:9d} calls  {os.path.relpath(func[0]) if func[0].startswith('/') else func[0]}"
-              f":{func[1]}({func[2]})")
+    print_profile(totals, top, f"{args.profile_s:g} virtual s")
     return 0
 
 

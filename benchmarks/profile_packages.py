@@ -45,3 +45,18 @@ def profile_run(bench) -> tuple[dict[str, float], list]:
             totals["other"] = totals.get("other", 0.0) + tt
     top = sorted(st.stats.items(), key=lambda kv: -kv[1][2])[:15]
     return totals, top
+
+
+def print_profile(totals: dict[str, float], top: list, what: str) -> None:
+    """Print profile_run's result: `what` names the profiled run (e.g. "60 virtual s")."""
+    import os
+    whole = sum(totals.values()) or 1.0
+    width = max(map(len, totals), default=5) + 2
+    print(f"where the time goes (cProfile of {what}; own time, builtins charged to their callers; "
+          f"profiling inflates the total):")
+    for pkg, t in sorted(totals.items(), key=lambda kv: -kv[1]):
+        print(f"  {pkg:{width}s} {t:7.2f} s  {t / whole:6.1%}")
+    print("top functions by own time:")
+    for func, (cc, nc, tt, ct, _) in top:
+        name = os.path.relpath(func[0]) if func[0].startswith("/") else func[0]
+        print(f"  {tt:6.2f} s {nc:9d} calls  {name}:{func[1]}({func[2]})")
