@@ -104,11 +104,16 @@ def test_plant_server_refuses_to_go_back_in_time():
     assert f.name == "ERROR" and "before the plant's time" in f.fields["text"]
 
 
-def test_plant_link_over_stdio_gives_the_in_process_trajectory_bit_for_bit():
-    s = load_scenario("checkout")
-    proc = subprocess.Popen([sys.executable, "-m", "plant", "serve", "--scenario", str(s.path),
+def _serve_over_stdio(s):
+    """`python -m plant serve` on the scenario's file, seed and a 0.02 s step, over stdio pipes."""
+    return subprocess.Popen([sys.executable, "-m", "plant", "serve", "--scenario", str(s.path),
                              "--seed", str(s.seed), "--step", "0.02"],
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+
+
+def test_plant_link_over_stdio_gives_the_in_process_trajectory_bit_for_bit():
+    s = load_scenario("checkout")
+    proc = _serve_over_stdio(s)
     try:
         client = PlantLinkClient(proc.stdout.fileno(), proc.stdin.fileno(), s.source_crc32, timeout_s=20)
         local = InProcessPlant(s, 0.02)
@@ -126,9 +131,7 @@ def test_a_plant_that_died_between_steps_is_a_plant_link_error_not_an_os_error()
     # (EPIPE here, EIO on a pty), which must be the link's error, so that `run` writes what ran
     # and says one line (exit 1), not a usage error reading ': Input/output error' (exit 2).
     s = load_scenario("checkout")
-    proc = subprocess.Popen([sys.executable, "-m", "plant", "serve", "--scenario", str(s.path),
-                             "--seed", str(s.seed), "--step", "0.02"],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+    proc = _serve_over_stdio(s)
     try:
         client = PlantLinkClient(proc.stdout.fileno(), proc.stdin.fileno(), s.source_crc32, timeout_s=20)
         client.step(0.02, 0.0, 0.0)
