@@ -11,14 +11,16 @@ IPL to the source's priority (to 7 when INTCON1.NSTDIS = 1), spends `entry_laten
 ISR's first instruction, and `retfie_cycles` after its last; RETFIE restores the IPL. Requests raised
 in the same cycle are arbitrated together (highest priority, then natural order = lower IRQ number).
 
-Speed (docs/mcu.md, Performance): this file is the hot path of the whole emulator. Entry, body,
-RETFIE and exit each run as one method with the time accounting, IPL and threshold updates and
-the "nothing can happen before this cycle" test written inline, and CPU events are plain heap
-entries (scheduler.py). The helper methods (`_account`, `_set_ipl`, `_resume_top`, ...) say the
-same things for the less frequent paths; the inline copies must stay equal to them.
+What an interrupt costs here (docs/mcu.md, "The hot path"): the request (`request`, one pass over
+the few sources whose flag, enable and priority are all set), the entry (`_enter`: the stack, the
+IPL, one scheduler entry for the entry latency), the first instruction (`_begin`: the latency
+histogram, a fresh generator), the body (`_run`: each `yield n` advances time itself when nothing
+is due before its end, else it leaves one scheduler entry), RETFIE and the return (`_exit`, the
+next request or the routine below). Time is accounted by subtraction, not per slice: an ISR's
+service time is its duration minus the durations of the ISRs nested in it; idle time runs from
+the main loop's `yield IDLE` to the next entry; the main loop has the rest.
 """
 from functools import partial
-from heapq import heappop, heappush
 from types import GeneratorType
 
 from .scheduler import PRIO_CPU
@@ -37,7 +39,7 @@ class NoISRError(RuntimeError):
 class Context:
     """One routine on the CPU's stack: the main loop (source None) or an ISR in service."""
     __slots__ = ("source", "gen", "state", "phase", "end", "handle", "remaining", "wait", "satisfied",
-                 "wait_handle", "prev_ipl", "flag_cycle", "entry_cycle", "busy")
+                 "wait_handle", "prev_ipl", "flag_cycle", "entry_cycle", "acct_start", "nested")
 
     def __init__(self, source, gen, phase, prev_ipl=0, flag_cycle=0, entry_cycle=0):
         self.source = source
@@ -45,19 +47,16 @@ class Context:
         self.state = RUN
         self.phase = phase
         self.end = 0
-        self.handle = None          # the pending COST event (a plain heap entry)
-        self.remaining = 0
+        self.handle = None          # the pending scheduler entry of a COST
+        self.remaining = 0          # cycles of a cost still to pay after a preemption
         self.wait = None
-        self.satisfied = False
+        self.satisfied = False      # a wait's condition came true while something ran above
         self.wait_handle = None     # the pending wake-up of a wait with a known end
         self.prev_ipl = prev_ipl
         self.flag_cycle = flag_cycle
         self.entry_cycle = entry_cycle
-        self.busy = 0
-
-
-def _is_generator(gen):
-    return gen.__class__ is GeneratorType or hasattr(gen, "send")
+        self.acct_start = entry_cycle   # accounting: where this routine's duration counts from
+        self.nested = 0             # accounting: cycles of the ISRs nested directly in this one
 
 
 class _SendDriven:
@@ -77,11 +76,14 @@ class _SendDriven:
         self.obj.close()
 
 
-def _iterable(gen):
-    """The routine as something `for` can drive (generators are already)."""
-    if gen.__class__ is GeneratorType or hasattr(gen, "__next__"):
+def _routine(gen, what, fn):
+    """The routine as something `for` can drive (generators are already), or a TypeError naming
+    `what` and the function `fn` that returned `gen`."""
+    if gen.__class__ is GeneratorType:
         return gen
-    return _SendDriven(gen)
+    if not hasattr(gen, "send"):
+        raise TypeError(f"{what} must be a generator function (use `yield`), got {fn!r}")
+    return gen if hasattr(gen, "__next__") else _SendDriven(gen)
 
 
 class CPU:
@@ -91,6 +93,7 @@ class CPU:
         self.sched = scheduler
         self.ic = ic
         ic.cpu = self
+        self._requests = ic.requests       # sources with flag, enable and priority > 0
         self.sfr = sfr
         self.entry_latency_cycles = entry_latency_cycles
         self.retfie_cycles = retfie_cycles
@@ -103,13 +106,12 @@ class CPU:
         self.nstdis = 0
         self._disi_until = 0
         self._disi_event = None
-        self._slice_start = 0
-        self.idle_cycles = 0
-        self.main_cycles = 0
+        self.idle_cycles = 0               # closed idle periods
+        self._idle_since = 0               # start of the idle period in progress, or None
+        self._isr_cycles = 0               # durations of the ISRs entered from main level
         self.max_nesting = 0
         self._stats_origin = 0
-        self._active = ic.active
-        # event callbacks, bound once; a COST event's callback is chosen by the phase it ends
+        # scheduler callbacks, bound once; a COST entry's callback is chosen by the phase it ends
         self._begin_cb = self._begin
         self._resume_cb = self._resume
         self._retfie_cb = self._retfie_done
@@ -129,12 +131,8 @@ class CPU:
     def start(self, main_fn):
         """(Re)start the main loop at the current cycle with an empty interrupt stack."""
         self.main_fn = main_fn
-        now = self.sched.now
-        self._account(now)
         gen = main_fn() if main_fn is not None else None
-        if gen is not None and not _is_generator(gen):
-            raise TypeError(f"main must be a generator function (use `yield`), got {main_fn!r}")
-        ctx = Context(None, _iterable(gen) if gen is not None else None, BODY)
+        ctx = Context(None, _routine(gen, "main", main_fn) if gen is not None else None, BODY)
         stack = self.stack
         stack.clear()
         stack.append(ctx)
@@ -142,22 +140,29 @@ class CPU:
         if ctx.gen is None:
             ctx.state = HALTED
             return
+        self._end_idle()
         self._run(ctx)
 
     def halt(self):
-        """Drop every routine (used by reset): close generators, cancel their events."""
-        self._account(self.sched.now)
-        for ctx in self.stack:
+        """Drop every routine (used by reset): close generators, cancel their entries. The time of
+        ISRs dropped in service is neither the main loop's nor any source's service time."""
+        now = self.sched.now
+        stack = self.stack
+        if len(stack) > 1:
+            self._isr_cycles += now - stack[1].acct_start
+        for ctx in stack:
             if ctx.handle is not None:
-                ctx.handle[3] = None
+                self.sched.cancel(ctx.handle)
             if ctx.wait_handle is not None:
-                ctx.wait_handle[3] = None
+                self.sched.cancel(ctx.wait_handle)
             ctx.state = HALTED
             if ctx.gen is not None:
                 ctx.gen.close()
-        self.stack.clear()
+        stack.clear()
+        if self._idle_since is None:
+            self._idle_since = now
         if self._disi_event is not None:
-            self._disi_event.cancel()
+            self.sched.cancel(self._disi_event)
             self._disi_event = None
         self._disi_until = 0
         self.nstdis = 0
@@ -192,62 +197,38 @@ class CPU:
         advanced to `cycle`) when nothing can happen before then, else schedules the wake-up."""
         sched = self.sched
         stack = self.stack
-        if cycle <= sched.limit and stack and stack[-1] is ctx:
-            heap = sched._heap
-            while heap and heap[0][3] is None:
-                heappop(heap)
-            if not heap or heap[0][0] > cycle:      # Scheduler.quiet_until, inline
-                sched.now = cycle
-                return True
-        ctx.wait_handle = sched._push(cycle, partial(self.wake, ctx), PRIO_CPU)
+        if stack and stack[-1] is ctx and cycle <= sched.limit and (
+                cycle < sched.horizon or sched.quiet_until(cycle)):
+            sched.now = cycle
+            return True
+        ctx.wait_handle = sched.push(cycle, partial(self.wake, ctx), PRIO_CPU)
         return False
 
     # -- arbitration ------------------------------------------------------------------------
     def _best_pending(self):
+        """The request to take now: highest priority above the threshold, then lowest IRQ."""
         best = None
         thr = self.threshold
-        for s in self._active:
-            if s.enabled and s.priority > thr:
-                if best is None or s.priority > best.priority or (s.priority == best.priority and s.irq < best.irq):
-                    best = s
+        for s in self._requests:
+            p = s.priority
+            if p > thr and (best is None or p > best.priority or (p == best.priority and s.irq < best.irq)):
+                best = s
         return best
 
-    def request(self, src):
-        """A flag was raised (or enabled, or re-prioritised) on an enabled source with priority > 0."""
+    def request(self, src=None):
+        """Arbitrate now: `src` raised a request (its flag, enable or priority changed with all three
+        set), or (None) the IPL or DISI changed."""
         stack = self.stack
         if not stack:
             return
         top = stack[-1]
-        now = self.sched.now
-        if top.phase == ENTRY and top.entry_cycle == now and top.source is not None:
+        if top.phase == ENTRY and top.entry_cycle == self.sched.now and top.source is not None:
             # Requests of one cycle are arbitrated together: undo this cycle's entry, choose again.
-            top.handle[3] = None
+            self.sched.cancel(top.handle)
             stack.pop()
             self._set_ipl(top.prev_ipl)
-        elif src.priority <= self.threshold:
+        elif src is not None and src.priority <= self.threshold:
             return
-        best = None
-        thr = self.threshold
-        for s in self._active:                      # _best_pending, inline
-            if s.enabled and s.priority > thr:
-                if best is None or s.priority > best.priority or (s.priority == best.priority and s.irq < best.irq):
-                    best = s
-        if best is not None:
-            self._enter(best)
-        elif stack[-1] is not top:
-            self._resume_top()
-
-    def interrupt_request(self):
-        """Arbitrate the pending requests now (after IPL, DISI or same-cycle changes)."""
-        stack = self.stack
-        if not stack:
-            return
-        top = stack[-1]
-        now = self.sched.now
-        if top.phase == ENTRY and top.entry_cycle == now and top.source is not None:
-            top.handle[3] = None
-            stack.pop()
-            self._set_ipl(top.prev_ipl)
         best = self._best_pending()
         if best is not None:
             self._enter(best)
@@ -263,40 +244,23 @@ class CPU:
                 f"no ISR is attached (the part would jump to the default interrupt vector)")
         stack = self.stack
         top = stack[-1]
-        dt = now - self._slice_start                # _account(now), inline (the stack is not empty)
-        if dt:
-            self._slice_start = now
-            if top.source is None:
-                if top.state == IDLE_STATE or top.state == HALTED:
-                    self.idle_cycles += dt
-                else:
-                    self.main_cycles += dt
-            else:
-                top.busy += dt
         if top.state == COST:
-            top.handle[3] = None
+            sched.cancel(top.handle)
             top.remaining = top.end - now
             top.state = PREEMPTED
-        ipl = self.ipl
-        ctx = Context(src, None, ENTRY, ipl, src.flag_cycle, now)
         depth = len(stack)
+        if depth == 1:
+            self._end_idle()
+        ctx = Context(src, None, ENTRY, self.ipl, src.flag_cycle, now)
         stack.append(ctx)
         if depth > src.max_nesting:
             src.max_nesting = depth
         if depth > self.max_nesting:
             self.max_nesting = depth
-        new_ipl = 7 if self.nstdis else src.priority
-        if new_ipl != ipl:                          # _set_ipl, inline
-            self.ipl = new_ipl
-            tr = self.trace
-            if tr is not None:
-                tr.ipl(new_ipl)
-        self.threshold = 6 if (now < self._disi_until and new_ipl < 6) else new_ipl
+        self._set_ipl(7 if self.nstdis else src.priority)
         ctx.state = COST
         ctx.end = end = now + self.entry_latency_cycles
-        sched._seq = seq = sched._seq + 1
-        ctx.handle = h = [end, PRIO_CPU, seq, self._begin_cb]
-        heappush(sched._heap, h)
+        ctx.handle = sched.push(end, self._begin_cb, PRIO_CPU)
 
     # -- running routines -------------------------------------------------------------------------
     def _begin(self):
@@ -304,20 +268,15 @@ class CPU:
         ctx = self.stack[-1]
         src = ctx.source
         lat = self.sched.now - ctx.flag_cycle
-        counts = src.latency.counts                 # LatencyHistogram.add, inline
+        counts = src.latency.counts
         counts[lat] = counts.get(lat, 0) + 1
         src.count += 1
         ctx.phase = BODY
         ctx.state = RUN
-        tr = self.trace
-        if tr is not None:
-            tr.isr_enter(src)
+        if self.trace is not None:
+            self.trace.isr_enter(src)
         gen = src.isr()
-        if gen.__class__ is not GeneratorType:
-            if not hasattr(gen, "send"):
-                raise TypeError(f"ISR {src.name} must be a generator function (use `yield`), got {src.isr!r}")
-            gen = _iterable(gen)
-        ctx.gen = gen
+        ctx.gen = gen if gen.__class__ is GeneratorType else _routine(gen, f"ISR {src.name}", src.isr)
         self._run(ctx)
 
     def _resume(self):
@@ -330,43 +289,37 @@ class CPU:
         self._exit(self.stack[-1])
 
     def _run(self, ctx):
-        """Run `ctx` (on top of the stack) until it must wait for time, a condition or an ISR."""
+        """Run `ctx` until it must wait for time, a condition or an ISR. `ctx` is on top of the
+        stack when this starts; a register write of its own may take an interrupt at once, and
+        then what it yields next waits until that ISR has returned (`on_top` is False)."""
         sched = self.sched
-        heap = sched._heap
         stack = self.stack
         for v in ctx.gen:
-            if stack[-1] is not ctx:
-                # the routine's own register write just took an interrupt: what it yielded
-                # waits until the ISR has returned
-                self._suspend_preempted(ctx, v)
-                return
+            on_top = stack[-1] is ctx
             if v.__class__ is int:
                 if v > 0:
-                    end = sched.now + v
-                    if end <= sched.limit:
-                        while heap and heap[0][3] is None:
-                            heappop(heap)
-                        if not heap or heap[0][0] > end:
-                            sched.now = end      # nothing can preempt: run on without an event
+                    if on_top:
+                        end = sched.now + v
+                        if end <= sched.limit and (end < sched.horizon or sched.quiet_until(end)):
+                            sched.now = end      # nothing can happen before: run on
                             continue
-                    ctx.state = COST
-                    ctx.end = end
-                    sched._seq = seq = sched._seq + 1
-                    ctx.handle = h = [end, PRIO_CPU, seq, self._resume_cb]
-                    heappush(heap, h)
-                    return
-                if v == 0:
+                        ctx.state = COST
+                        ctx.end = end
+                        ctx.handle = sched.push(end, self._resume_cb, PRIO_CPU)
+                        return
+                elif v < 0:
+                    raise ValueError(f"{self._name(ctx)} yielded a negative cost {v}")
+                elif on_top:
                     continue
-                raise ValueError(f"{self._name(ctx)} yielded a negative cost {v}")
+                ctx.state = PREEMPTED
+                ctx.remaining = v
+                return
             if v is IDLE:
                 if ctx.source is not None:
                     raise ValueError(f"ISR {ctx.source.name} yielded IDLE: only the main loop can idle")
-                now = sched.now
-                dt = now - self._slice_start        # _account(now) for main while it runs
-                if dt:
-                    self._slice_start = now
-                    self.main_cycles += dt
                 ctx.state = IDLE_STATE
+                if on_top:
+                    self._idle_since = sched.now
                 return
             if v is RESET:
                 self.on_reset_instruction()
@@ -379,210 +332,142 @@ class CPU:
             ctx.satisfied = False
             ctx.wait = v
             if arm(self, ctx):
+                if not on_top:
+                    ctx.satisfied = True
+                    return
                 ctx.state = RUN
                 ctx.wait = None
                 continue
             return
         # the generator is exhausted: main has returned or the ISR's RETFIE starts
-        if ctx.source is not None and stack[-1] is ctx:
-            ctx.phase = RETFIE                      # _routine_done, inline for the usual case
-            end = sched.now + self.retfie_cycles
-            if end <= sched.limit:
-                while heap and heap[0][3] is None:
-                    heappop(heap)
-                if not heap or heap[0][0] > end:
-                    sched.now = end
-                    self._exit(ctx)
-                    return
-            ctx.state = COST
-            ctx.end = end
-            sched._seq = seq = sched._seq + 1
-            ctx.handle = h = [end, PRIO_CPU, seq, self._retfie_cb]
-            heappush(heap, h)
-            return
-        self._routine_done(ctx)
-
-    def _suspend_preempted(self, ctx, v):
-        """`ctx` yielded `v` after an interrupt was entered above it (by its own write)."""
-        if v.__class__ is int:
-            if v < 0:
-                raise ValueError(f"{self._name(ctx)} yielded a negative cost {v}")
-            ctx.state = PREEMPTED
-            ctx.remaining = v
-            return
-        if v is IDLE:
-            if ctx.source is not None:
-                raise ValueError(f"ISR {ctx.source.name} yielded IDLE: only the main loop can idle")
-            ctx.state = IDLE_STATE
-            return
-        if v is RESET:
-            self.on_reset_instruction()
-            return
-        arm = getattr(v, "_arm", None)
-        if arm is None:
-            raise TypeError(f"{self._name(ctx)} yielded {v!r}: expected an int (cycles), IDLE, RESET "
-                            f"or a wait object")
-        ctx.state = WAITING
-        ctx.satisfied = False
-        ctx.wait = v
-        if arm(self, ctx):
-            ctx.satisfied = True
-
-    def _routine_done(self, ctx):
         if ctx.source is None:
-            # main() returned: the CPU has nothing left to run; count it as idle.
-            self._account(self.sched.now)
-            ctx.state = HALTED
+            ctx.state = HALTED          # main() returned: the CPU has nothing left to run (idle)
+            if stack[-1] is ctx:
+                self._idle_since = sched.now
             return
         ctx.phase = RETFIE
-        stack = self.stack
-        if not stack or stack[-1] is not ctx:
+        if stack[-1] is not ctx:
             # ended right after taking a nested interrupt: RETFIE runs when it returns
             ctx.state = PREEMPTED
             ctx.remaining = self.retfie_cycles
             return
-        sched = self.sched
         end = sched.now + self.retfie_cycles
-        if end <= sched.limit:
-            heap = sched._heap
-            while heap and heap[0][3] is None:
-                heappop(heap)
-            if not heap or heap[0][0] > end:        # Scheduler.quiet_until, inline
-                sched.now = end
-                self._exit(ctx)
-                return
+        if end <= sched.limit and (end < sched.horizon or sched.quiet_until(end)):
+            sched.now = end
+            self._exit(ctx)
+            return
         ctx.state = COST
         ctx.end = end
-        ctx.handle = sched._push(end, self._retfie_cb, PRIO_CPU)
+        ctx.handle = sched.push(end, self._retfie_cb, PRIO_CPU)
 
     def _exit(self, ctx):
         """RETFIE has ended: pop `ctx` (the top), restore the IPL, take the next request or resume."""
         now = self.sched.now
-        dt = now - self._slice_start                # _account(now): the ISR is on top
-        if dt:
-            self._slice_start = now
-            ctx.busy += dt
         stack = self.stack
         stack.pop()
         src = ctx.source
-        busy = ctx.busy
+        duration = now - ctx.acct_start
+        busy = duration - ctx.nested
         src.service_total += busy
         if busy > src.service_max:
             src.service_max = busy
-        tr = self.trace
-        if tr is not None:
-            tr.isr_exit(src)
-        ipl = ctx.prev_ipl
-        if ipl != self.ipl:                         # _set_ipl, inline
-            self.ipl = ipl
-            if tr is not None:
-                tr.ipl(ipl)
-        self.threshold = thr = 6 if (now < self._disi_until and ipl < 6) else ipl
-        best = None
-        for s in self._active:                      # _best_pending, inline
-            if s.enabled and s.priority > thr:
-                if best is None or s.priority > best.priority or (s.priority == best.priority and s.irq < best.irq):
-                    best = s
-        if best is not None:
-            self._enter(best)
-            return
-        top = stack[-1]                             # _resume_top, inline
-        st = top.state
-        if st == IDLE_STATE:
-            if len(stack) == 1:
-                top.state = RUN
-                self._run(top)
-        elif st == PREEMPTED:
-            top.state = COST
-            top.end = end = now + top.remaining
-            top.handle = self.sched._push(end, self._phase_cb[top.phase], PRIO_CPU)
-        elif st == WAITING:
-            if top.satisfied:
-                top.satisfied = False
-                top.state = RUN
-                self._run(top)
+        below = stack[-1]
+        if below.source is None:
+            self._isr_cycles += duration
+        else:
+            below.nested += duration
+        if self.trace is not None:
+            self.trace.isr_exit(src)
+        self._set_ipl(ctx.prev_ipl)
+        if self._requests:
+            best = self._best_pending()
+            if best is not None:
+                self._enter(best)
+                return
+        self._resume_top()
 
     def _resume_top(self):
+        """The routine on top may continue: an ISR above it has returned (or its entry was undone)."""
         stack = self.stack
         top = stack[-1]
         st = top.state
-        if st == PREEMPTED:
+        if st == IDLE_STATE:
+            top.state = RUN
+            self._run(top)
+        elif st == PREEMPTED:
             top.state = COST
-            top.end = self.sched.now + top.remaining
-            top.handle = self.sched._push(top.end, self._phase_cb[top.phase], PRIO_CPU)
+            top.end = end = self.sched.now + top.remaining
+            top.handle = self.sched.push(end, self._phase_cb[top.phase], PRIO_CPU)
         elif st == WAITING:
             if top.satisfied:
                 top.satisfied = False
                 top.state = RUN
                 self._run(top)
-        elif st == IDLE_STATE:
-            if len(stack) == 1:
-                top.state = RUN
-                self._run(top)
+        elif st == HALTED and len(stack) == 1 and self._idle_since is None:
+            self._idle_since = self.sched.now
 
     # -- time accounting ------------------------------------------------------------------------
-    def _account(self, now):
-        dt = now - self._slice_start
-        if dt:
-            self._slice_start = now
-            stack = self.stack
-            if not stack:
-                self.idle_cycles += dt
-                return
-            top = stack[-1]
-            if top.source is None:
-                if top.state == IDLE_STATE or top.state == HALTED:
-                    self.idle_cycles += dt
-                else:
-                    self.main_cycles += dt
-            else:
-                top.busy += dt
+    def _end_idle(self):
+        """Main level stops idling now (an ISR is entered above it, or main starts)."""
+        since = self._idle_since
+        if since is not None:
+            self.idle_cycles += self.sched.now - since
+            self._idle_since = None
+
+    def accounting(self):
+        """(idle cycles, main-loop cycles, {ISR context: service cycles so far}) since the last
+        clear_stats, at the current cycle."""
+        now = self.sched.now
+        idle = self.idle_cycles + (now - self._idle_since if self._idle_since is not None else 0)
+        stack = self.stack
+        isr = self._isr_cycles + (now - stack[1].acct_start if len(stack) > 1 else 0)
+        inflight = {}
+        for i in range(1, len(stack)):
+            ctx = stack[i]
+            above = now - stack[i + 1].acct_start if i + 1 < len(stack) else 0
+            inflight[ctx] = now - ctx.acct_start - ctx.nested - above
+        return idle, now - self._stats_origin - idle - isr, inflight
 
     def clear_stats(self):
         now = self.sched.now
-        self._account(now)
         self.idle_cycles = 0
-        self.main_cycles = 0
+        if self._idle_since is not None:
+            self._idle_since = now
+        self._isr_cycles = 0
         self.max_nesting = 0
         self._stats_origin = now
         for ctx in self.stack:
-            ctx.busy = 0
+            ctx.acct_start = now
+            ctx.nested = 0
         for s in self.ic.sources.values():
             s.clear_stats()
 
     # -- IPL, DISI, NSTDIS -------------------------------------------------------------------------
     def _set_ipl(self, ipl):
+        """SR.IPL = ipl (traced when it changes), and the threshold a request must beat."""
         if ipl != self.ipl:
             self.ipl = ipl
-            tr = self.trace
-            if tr is not None:
-                tr.ipl(ipl)
-        self._update_threshold()
-
-    def _update_threshold(self):
-        ipl = self.ipl
-        if self.sched.now < self._disi_until and ipl < 6:
-            self.threshold = 6
-        else:
-            self.threshold = ipl
+            if self.trace is not None:
+                self.trace.ipl(ipl)
+        self.threshold = 6 if (ipl < 6 and self.sched.now < self._disi_until) else ipl
 
     def _set_disi(self, until):
         if self._disi_event is not None:
-            self._disi_event.cancel()
+            self.sched.cancel(self._disi_event)
             self._disi_event = None
         self._disi_until = until
-        self._update_threshold()
+        self._set_ipl(self.ipl)
         if until > self.sched.now:
-            self._disi_event = self.sched.at(until, self._disi_end)
+            self._disi_event = self.sched.push(until, self._disi_end)
         elif self._best_pending() is not None:
             # DISICNT = 0 ends the DISI now: a request it masked is taken now, as at _disi_end
-            self.interrupt_request()
+            self.request()
 
     def _disi_end(self):
         self._disi_event = None
-        self._update_threshold()
+        self._set_ipl(self.ipl)
         if self._best_pending() is not None:
-            self.interrupt_request()
+            self.request()
 
     def set_ipl(self, ipl):
         """Firmware writes SR<7:5> (e.g. to make a critical section); lowering it lets requests in."""
@@ -592,7 +477,7 @@ class CPU:
             return  # DS70135 sec 5: with NSTDIS = 1 the IPL bits are read-only in an ISR
         self._set_ipl(ipl)
         if self._best_pending() is not None:
-            self.interrupt_request()
+            self.request()
 
     def _read_sr(self):
         return (self.sfr.values["SR"] & ~0x00E0) | (self.ipl << 5)

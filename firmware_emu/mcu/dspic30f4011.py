@@ -155,12 +155,11 @@ class DsPIC30F4011:
     def stats(self) -> MCUStats:
         cpu = self.cpu
         now = self.sched.now
-        cpu._account(now)
+        idle, main, busy_now = cpu.accounting()
         elapsed = now - cpu._stats_origin
         inflight = {}
-        for ctx in cpu.stack:
-            if ctx.source is not None:
-                inflight[ctx.source.name] = inflight.get(ctx.source.name, 0) + ctx.busy
+        for ctx, busy in busy_now.items():
+            inflight[ctx.source.name] = inflight.get(ctx.source.name, 0) + busy
         sources = {}
         for s in sorted(self.irq.sources.values(), key=lambda s: s.irq):
             if not (s.count or s.isr is not None or s.missed):
@@ -174,9 +173,8 @@ class DsPIC30F4011:
                 service_cycles_total=busy, service_cycles_max=s.service_max,
                 max_nesting=s.max_nesting, missed=s.missed,
                 cpu_load=busy / elapsed if elapsed else 0.0)
-        idle = cpu.idle_cycles
         return MCUStats(elapsed_cycles=elapsed, fcy_hz=self.fcy_hz, idle_cycles=idle,
-                        main_cycles=cpu.main_cycles,
+                        main_cycles=main,
                         cpu_load=1 - idle / elapsed if elapsed else 0.0,
                         idle_share=idle / elapsed if elapsed else 0.0,
                         max_nesting=cpu.max_nesting, sources=sources)

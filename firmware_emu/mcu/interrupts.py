@@ -5,6 +5,8 @@ registers); IFS0..2, IEC0..2 and IPC0..11 are views of them with the data sheet'
 (see irq_table.py). A flag raised on an enabled source whose priority beats the CPU's current
 threshold is a request the CPU arbitrates at once (DS70135 sec 5).
 """
+from functools import partial
+
 from .irq_table import IRQS, bit_prefix, enable_location, flag_location, priority_location
 from .stats import LatencyHistogram
 
@@ -69,7 +71,9 @@ class InterruptController:
         self.trace = None
         self.sources = {name: Source(name, irq) for name, irq in IRQS.items()}
         self.by_irq = {s.irq: s for s in self.sources.values()}
-        self.active = []       # sources whose flag is 1 (few at a time)
+        # the sources requesting an interrupt: flag, enable and priority > 0 all set (few at a
+        # time; the CPU arbitrates among them). Every change of the three keeps this list exact.
+        self.requests = []
         self._flag_regs = {f"IFS{i}": [] for i in range(3)}
         self._enable_regs = {f"IEC{i}": [] for i in range(3)}
         self._prio_regs = {f"IPC{i}": [] for i in range(12)}
@@ -89,15 +93,15 @@ class InterruptController:
         for reg, items in self._flag_regs.items():
             sfr.own(reg, read=self._reader(reg, "flag"), write=self._writer(reg, "flag"),
                     field_write=self._field_writer,
-                    field_setters={bit_prefix(s.name) + "IF": self._flag_setter(s) for _, s in items})
+                    field_setters={bit_prefix(s.name) + "IF": partial(self.set_flag, s) for _, s in items})
         for reg, items in self._enable_regs.items():
             sfr.own(reg, read=self._reader(reg, "enable"), write=self._writer(reg, "enable"),
                     field_write=self._field_writer,
-                    field_setters={bit_prefix(s.name) + "IE": self._enable_setter(s) for _, s in items})
+                    field_setters={bit_prefix(s.name) + "IE": partial(self.set_enable, s) for _, s in items})
         for reg, items in self._prio_regs.items():
             sfr.own(reg, read=self._reader(reg, "priority"), write=self._writer(reg, "priority"),
                     field_write=self._field_writer,
-                    field_setters={bit_prefix(s.name) + "IP": self._priority_setter(s) for _, s in items})
+                    field_setters={bit_prefix(s.name) + "IP": partial(self.set_priority, s) for _, s in items})
 
     def __getitem__(self, name) -> Source:
         try:
@@ -108,23 +112,22 @@ class InterruptController:
     def reset(self):
         for s in self.sources.values():
             s.reset()
-        self.active.clear()
+        self.requests.clear()
 
     # -- hot path ---------------------------------------------------------------------------
     def raise_flag(self, src):
         """Hardware sets a source's flag (a timer match, a received byte, ...)."""
         if src.flag:
             src.missed += 1
-            tr = self.trace
-            if tr is not None:
-                tr.missed(src)
+            if self.trace is not None:
+                self.trace.missed(src)
             return
         src.flag = 1
         src.flag_cycle = self.sched.now
-        self.active.append(src)
-        tr = self.trace
-        if tr is not None:
-            tr.flag(src, 1)
+        if src.enabled and src.priority:
+            self.requests.append(src)
+        if self.trace is not None:
+            self.trace.flag(src, 1)
         if src.waiters:
             waiters = src.waiters
             src.waiters = []
@@ -136,31 +139,44 @@ class InterruptController:
     def clear_flag(self, src):
         if src.flag:
             src.flag = 0
-            self.active.remove(src)
-            tr = self.trace
-            if tr is not None:
-                tr.flag(src, 0)
+            if src.enabled and src.priority:
+                self.requests.remove(src)
+            if self.trace is not None:
+                self.trace.flag(src, 0)
             if src.owner_hook is not None:
                 src.owner_hook()
 
-    def set_flag_by_software(self, src, value):
-        if value:
-            self.raise_flag(src)
-        else:
-            self.clear_flag(src)
+    def set_flag(self, src, value):
+        """Firmware writes the flag bit (IFS0bits.T1IF = value): 1 requests like hardware."""
+        if value != src.flag:
+            if value:
+                self.raise_flag(src)
+            else:
+                self.clear_flag(src)
 
     def set_enable(self, src, value):
         value = 1 if value else 0
         if value != src.enabled:
             src.enabled = value
+            if src.flag and src.priority:
+                if value:
+                    self.requests.append(src)
+                else:
+                    self.requests.remove(src)
             if src.owner_hook is not None:
                 src.owner_hook()
             if value and src.flag and src.priority:
                 self.cpu.request(src)
 
     def set_priority(self, src, value):
-        if value != src.priority:
+        old = src.priority
+        if value != old:
             src.priority = value
+            if src.flag and src.enabled and not (old and value):
+                if value:
+                    self.requests.append(src)
+                else:
+                    self.requests.remove(src)
             if src.flag and src.enabled and value:
                 self.cpu.request(src)
 
@@ -198,9 +214,7 @@ class InterruptController:
 
             def write(value):
                 for bit, s in items:
-                    want = (value >> bit) & 1
-                    if want != s.flag:
-                        self.set_flag_by_software(s, want)
+                    self.set_flag(s, (value >> bit) & 1)
         else:
             items = self._enable_regs[reg]
 
@@ -209,40 +223,10 @@ class InterruptController:
                     self.set_enable(s, (value >> bit) & 1)
         return write
 
-    # Fast paths for `IFS0bits.T1IF = 0`, `IEC0bits.T1IE = 1`, `IPC0bits.T1IP = 3` (the SFR file
-    # has checked the value's width): the same effects as _field_writer.
-    def _flag_setter(self, src):
-        active = self.active
-        raise_flag = self.raise_flag
-
-        def set_flag(value):
-            if value != src.flag:
-                if value:
-                    raise_flag(src)
-                else:                               # clear_flag, inline
-                    src.flag = 0
-                    active.remove(src)
-                    tr = self.trace
-                    if tr is not None:
-                        tr.flag(src, 0)
-                    if src.owner_hook is not None:
-                        src.owner_hook()
-        return set_flag
-
-    def _enable_setter(self, src):
-        set_enable = self.set_enable
-        return lambda value: set_enable(src, value)
-
-    def _priority_setter(self, src):
-        set_priority = self.set_priority
-        return lambda value: set_priority(src, value)
-
     def _field_writer(self, field, f, value):
-        # Fast path for `IFS0bits.T1IF = 0` style single-field writes.
         kind, s = self._bitnames[field]
         if kind == "flag":
-            if value != s.flag:
-                self.set_flag_by_software(s, value)
+            self.set_flag(s, value)
         elif kind == "enable":
             self.set_enable(s, value)
         else:

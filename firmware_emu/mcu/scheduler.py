@@ -1,24 +1,38 @@
-"""Virtual time: one heap of (cycle, priority, seq, callback) entries, integer instruction cycles.
+"""Virtual time: one heap of timed entries, integer instruction cycles.
 
 simpy-style: events at absolute cycles, ties broken by priority then by insertion order, so the
-same inputs always run in the same order. An entry is a small list; cancelling clears its callback
-(lazy deletion), which keeps `cancel` O(1) on the hot path.
+same inputs always run in the same order: hardware events of a cycle (PRIO_PERIPHERAL) before the
+CPU resumes routines at that cycle (PRIO_CPU), and within a priority the entry pushed first.
 
-`at`/`after` return an `Event` (a list with `cycle`, `pending`, `cancel()`); the model's own hot
-paths push plain lists `[cycle, priority, seq, callback]` (`_push`, or inline) and cancel by
-storing None in slot 3: the same entries, without the cost of building a list subclass.
+This module owns the entry format; everything else goes through its methods:
+- `push(cycle, fn, priority)` returns an entry, `cancel(entry)` withdraws it (lazy deletion: O(1)),
+  `pending(entry)` and `entry_cycle(entry)` read it. `at`/`after` do the same and return an `Event`
+  (an entry with `.cycle`, `.pending`, `.cancel()`) for code outside the model's hot paths.
+- `reserve(n)` takes n consecutive insertion numbers now, for entries that will be pushed later
+  with `push_reserved(cycle, number, fn)`: a peripheral that learns of n future events at once
+  (a UART receiving a burst of frames) keeps one entry in the heap at a time and still runs each at
+  the place among same-cycle events it would have had if all n had been pushed now.
+- `horizon` is the earliest cycle any entry (cancelled or not) is due at: nothing can happen
+  before it. `quiet_until(cycle)` is exact (it drops cancelled entries first): True if no live
+  entry is due at or before `cycle` within the current run. The CPU uses them to let a routine run
+  on without scheduling its own resumption (cpu.py).
+- `limit`: how far the CPU may run on: the end of the current `run_until` while a CPU entry runs;
+  the entry's own cycle while a peripheral's entry runs (it may still have work to do at that cycle
+  after it woke a routine) and outside runs.
 """
 import heapq
 
 PRIO_PERIPHERAL = 0   # hardware events at a cycle run first ...
 PRIO_CPU = 1          # ... then the CPU resumes routines at that cycle
 
+NEVER = 1 << 62       # a cycle no run reaches (the horizon of an empty heap)
+
 _heappush = heapq.heappush
 _heappop = heapq.heappop
 
 
 class Event(list):
-    """Handle returned by `at`/`after`: [cycle, priority, seq, callback]."""
+    """Handle returned by `at`/`after`: an entry with its cycle, whether it is pending, cancel()."""
     __slots__ = ()
 
     @property
@@ -34,7 +48,7 @@ class Event(list):
 
 
 class Scheduler:
-    __slots__ = ("now", "fcy_hz", "_heap", "_seq", "events_run", "limit")
+    __slots__ = ("now", "fcy_hz", "_heap", "_seq", "events_run", "limit", "horizon")
 
     def __init__(self, fcy_hz: int = 7_372_800):
         self.now = 0
@@ -42,8 +56,48 @@ class Scheduler:
         self._heap = []
         self._seq = 0
         self.events_run = 0
-        self.limit = 0   # how far the CPU may run on inline: the end of the current run_until
-        #                  during CPU events, the current cycle during peripheral events and outside runs
+        self.limit = 0
+        self.horizon = NEVER
+
+    # -- entries ---------------------------------------------------------------------------------
+    def push(self, cycle: int, fn, priority: int = PRIO_PERIPHERAL) -> list:
+        """Run `fn()` at `cycle`; returns the entry (for `cancel`)."""
+        if cycle < self.now:
+            raise ValueError(f"Scheduler.at: cycle {cycle} is in the past (now {self.now})")
+        self._seq = seq = self._seq + 1
+        entry = [cycle, priority, seq, fn]
+        _heappush(self._heap, entry)
+        if cycle < self.horizon:
+            self.horizon = cycle
+        return entry
+
+    def reserve(self, n: int) -> int:
+        """Take n consecutive insertion numbers; returns the first (see `push_reserved`)."""
+        first = self._seq + 1
+        self._seq += n
+        return first
+
+    def push_reserved(self, cycle: int, seq: int, fn, priority: int = PRIO_PERIPHERAL) -> list:
+        """`push` with an insertion number taken earlier by `reserve`."""
+        if cycle < self.now:
+            raise ValueError(f"Scheduler.at: cycle {cycle} is in the past (now {self.now})")
+        entry = [cycle, priority, seq, fn]
+        _heappush(self._heap, entry)
+        if cycle < self.horizon:
+            self.horizon = cycle
+        return entry
+
+    @staticmethod
+    def cancel(entry) -> None:
+        entry[3] = None
+
+    @staticmethod
+    def pending(entry) -> bool:
+        return entry is not None and entry[3] is not None
+
+    @staticmethod
+    def entry_cycle(entry) -> int:
+        return entry[0]
 
     def at(self, cycle: int, fn, priority: int = PRIO_PERIPHERAL) -> Event:
         if cycle < self.now:
@@ -51,60 +105,58 @@ class Scheduler:
         self._seq = seq = self._seq + 1
         ev = Event((cycle, priority, seq, fn))
         _heappush(self._heap, ev)
+        if cycle < self.horizon:
+            self.horizon = cycle
         return ev
 
     def after(self, cycles: int, fn, priority: int = PRIO_PERIPHERAL) -> Event:
         return self.at(self.now + cycles, fn, priority)
 
-    def _push(self, cycle, fn, priority=PRIO_PERIPHERAL):
-        """`at` for the model's hot paths: returns the plain entry (cancel: entry[3] = None)."""
-        if cycle < self.now:
-            raise ValueError(f"Scheduler.at: cycle {cycle} is in the past (now {self.now})")
-        self._seq = seq = self._seq + 1
-        ev = [cycle, priority, seq, fn]
-        _heappush(self._heap, ev)
-        return ev
-
+    # -- time ------------------------------------------------------------------------------------
     def next_cycle(self):
-        """Cycle of the next live event, or None."""
+        """Cycle of the next live entry, or None."""
         heap = self._heap
         while heap and heap[0][3] is None:
             _heappop(heap)
+        self.horizon = heap[0][0] if heap else NEVER
         return heap[0][0] if heap else None
 
     def quiet_until(self, cycle: int) -> bool:
-        """True if nothing can happen before or at `cycle` within the current run: no live event
-        at or before it and `cycle` within the run's limit. The CPU then advances `now` itself
-        instead of scheduling a resume event (same order of effects, no heap traffic). While a
-        peripheral's event (priority 0) runs, the limit is that event's cycle: the event may
-        still have work to do after it woke a routine, so nothing runs on inline."""
+        """True if nothing can happen before or at `cycle` within the current run: no live entry
+        due at or before it, and `cycle` within the run's limit."""
         if cycle > self.limit:
             return False
+        if cycle < self.horizon:
+            return True
         heap = self._heap
         while heap and heap[0][3] is None:
             _heappop(heap)
-        return not heap or heap[0][0] > cycle
+        self.horizon = h = heap[0][0] if heap else NEVER
+        return h > cycle
 
     def run_until(self, cycle: int) -> None:
-        """Run every event due at or before `cycle`; then time stands at `cycle`."""
+        """Run every entry due at or before `cycle`; then time stands at `cycle`."""
         if cycle < self.now:
             raise ValueError(f"Scheduler.run_until: cycle {cycle} is before now ({self.now})")
         heap = self._heap
         pop = _heappop
         n = 0
         self.limit = cycle
-        while heap and heap[0][0] <= cycle:
+        h = self.horizon
+        while h <= cycle:
             ev = pop(heap)
+            h = self.horizon = heap[0][0] if heap else NEVER
             fn = ev[3]
             if fn is None:
                 continue
             self.now = t = ev[0]
             ev[3] = None
             n += 1
-            # Only the CPU's own events may let time run on inline (quiet_until): a peripheral's
-            # event may wake a routine and still have work to do at this cycle after it.
+            # Only the CPU's own entries may let time run on (quiet_until): a peripheral's entry
+            # may wake a routine and still have work to do at this cycle after it.
             self.limit = cycle if ev[1] else t
             fn()
+            h = self.horizon
         self.events_run += n
         self.now = cycle
         self.limit = cycle

@@ -11,7 +11,6 @@ event, 111 internal counter (auto-convert); 001 (INT0) is not modelled.
 One event per conversion: its end (auto-convert takes its sample when that event runs).
 """
 import math
-from heapq import heappush
 
 from ..scheduler import PRIO_PERIPHERAL
 from ..waits import Notified, notify_all
@@ -167,7 +166,7 @@ class ADC:
             # One event per conversion: its end. The hold instant is known, and inputs are
             # functions of time, so the sample is taken (at that instant) when the event runs.
             self._auto_conv = conv = now + timing[0]
-            self._handle = self.sched._push(conv + timing[1], self._auto_end_cb)
+            self._handle = self.sched.push(conv + timing[1], self._auto_end_cb)
 
     def _auto_timing_of(self, c3):
         """(sampling, conversion) cycles of an auto-convert conversion under ADCON3 = c3, or the
@@ -247,9 +246,7 @@ class ADC:
                 if timing is None:
                     timing = self._auto_timing_of(c3)
                 self._auto_conv = conv = now + timing[0]
-                sched._seq = seq = sched._seq + 1   # Scheduler._push, inline (a future cycle)
-                self._handle = h = [conv + timing[1], PRIO_PERIPHERAL, seq, self._auto_end_cb]
-                heappush(sched._heap, h)
+                self._handle = sched.push(conv + timing[1], self._auto_end_cb)
             else:
                 self._start_sampling()
         if interrupt:
@@ -292,7 +289,7 @@ class ADC:
         self._pending = (ch, self._sample(ch, now))
         self.state = CONVERTING
         self.sfr.poke("ADCON1", self.sfr.values["ADCON1"] & ~3)  # SAMP = 0; DONE clears as a conversion starts
-        self._handle = self.sched._push(now + math.ceil(CONVERSION_TAD * tad), self._end_cb)
+        self._handle = self.sched.push(now + math.ceil(CONVERSION_TAD * tad), self._end_cb)
 
     def _sample(self, ch, cycle):
         fn = self.inputs[ch] if ch < N_INPUTS else None

@@ -70,13 +70,13 @@ class Counter:
             return
         v, pr = self.base, self.pr
         ticks = (pr - v + 1) if v <= pr else (self.wrap - v) + pr + 1
-        self.handle = self.sched._push(self.ref + ticks * self.prescale, self._fire_cb)
+        self.handle = self.sched.push(self.ref + ticks * self.prescale, self._fire_cb)
 
     def _fire(self):
         now = self.sched.now
         self.base = 0
         self.ref = now
-        self.handle = self.sched._push(now + (self.pr + 1) * self.prescale, self._fire_cb)
+        self.handle = self.sched.push(now + (self.pr + 1) * self.prescale, self._fire_cb)
         self.on_match()
         if self.match_listeners:
             for fn in self.match_listeners:

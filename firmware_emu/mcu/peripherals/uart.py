@@ -22,7 +22,6 @@ stop bit [9, 10) sender bit times, i.e. 0.947 < T_rx / T_tx < 1.053. URXISEL 0x:
 sets OERR; reception stops until firmware clears OERR, which empties the FIFO (FRM sec 19).
 """
 from collections import deque
-from heapq import heappush
 
 from ..scheduler import PRIO_PERIPHERAL
 from ..waits import Notified, Wait, notify_all
@@ -293,16 +292,13 @@ class UART:
                 if h[0] == start:
                     return
                 h[3] = None
-            sched = self.sched                     # Scheduler._push, inline (start >= now)
-            sched._seq = seq = sched._seq + 1
-            self._tx_flag_event_h = h = [start, PRIO_PERIPHERAL, seq, self._tx_flag_cb]
-            heappush(sched._heap, h)
+            self._tx_flag_event_h = self.sched.push(start, self._tx_flag_cb)
         else:
             # UTXISEL = 0: every hand-over raises the flag. A pending event is for an earlier
             # byte's hand-over (starts only grow) and schedules the next one when it runs
             h = self._tx_flag_event_h
             if h is None or h[3] is None:
-                self._tx_flag_event_h = self.sched._push(start, self._tx_flag_cb)
+                self._tx_flag_event_h = self.sched.push(start, self._tx_flag_cb)
 
     def _next_tx_flag_cycle(self):
         """Cycle of the next hand-over to the shift register that is still to raise UxTXIF, or
@@ -330,7 +326,7 @@ class UART:
         if h is not None and h[3] is not None:
             return
         t = self._next_tx_flag_cycle()
-        self._tx_flag_event_h = None if t is None else self.sched._push(t, self._tx_flag_cb)
+        self._tx_flag_event_h = None if t is None else self.sched.push(t, self._tx_flag_cb)
 
     def _tx_flag_event(self):
         self._tx_flag_event_h = None
@@ -341,7 +337,7 @@ class UART:
             q.popleft()
         if q and not (self.sfr.values[self._sta] & STA_UTXISEL):
             if not self.tx_src.flag or self.tx_src.enabled:
-                self._tx_flag_event_h = self.sched._push(q[0], self._tx_flag_cb)
+                self._tx_flag_event_h = self.sched.push(q[0], self._tx_flag_cb)
 
     def _tx_flag_hook(self):
         # firmware cleared U?TXIF or changed U?TXIE: hand-overs to come may need an event again
@@ -367,7 +363,7 @@ class UART:
                 recent.popleft()
         recent.append(frame)
         self._rx_busy_until = done = start + self._rx_done_offset
-        h = self.sched._push(done, self._rx_done_cb)
+        h = self.sched.push(done, self._rx_done_cb)
         self._rx_pending.append((start, frame, h))
 
     def _on_retract(self, from_cycle):
