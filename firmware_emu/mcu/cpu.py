@@ -32,13 +32,16 @@ RUN, COST, PREEMPTED, WAITING, IDLE_STATE, HALTED = range(6)
 ENTRY, BODY, RETFIE = range(3)
 
 
+IN_SLOT = "in the scheduler's CPU slot"   # Context.wait_handle of a wake-up kept there
+
+
 class NoISRError(RuntimeError):
     pass
 
 
 class Context:
     """One routine on the CPU's stack: the main loop (source None) or an ISR in service."""
-    __slots__ = ("source", "gen", "state", "phase", "end", "handle", "remaining", "wait", "satisfied",
+    __slots__ = ("source", "gen", "state", "phase", "end", "remaining", "satisfied",
                  "wait_handle", "prev_ipl", "flag_cycle", "entry_cycle", "acct_start", "nested")
 
     def __init__(self, source, gen, phase, prev_ipl=0, flag_cycle=0, entry_cycle=0):
@@ -47,11 +50,9 @@ class Context:
         self.state = RUN
         self.phase = phase
         self.end = 0
-        self.handle = None          # the pending scheduler entry of a COST
         self.remaining = 0          # cycles of a cost still to pay after a preemption
-        self.wait = None
         self.satisfied = False      # a wait's condition came true while something ran above
-        self.wait_handle = None     # the pending wake-up of a wait with a known end
+        self.wait_handle = None     # the pending wake-up of a wait with a known end (or IN_SLOT)
         self.prev_ipl = prev_ipl
         self.flag_cycle = flag_cycle
         self.entry_cycle = entry_cycle
@@ -115,6 +116,7 @@ class CPU:
         self._begin_cb = self._begin
         self._resume_cb = self._resume
         self._retfie_cb = self._retfie_done
+        self._wake_top_cb = self._wake_top
         self._phase_cb = (self._begin_cb, self._resume_cb, self._retfie_cb)   # ENTRY, BODY, RETFIE
         sfr.own("SR", read=self._read_sr, write=self._write_sr)
         sfr.own("INTCON1", write=self._write_intcon1)
@@ -150,10 +152,9 @@ class CPU:
         stack = self.stack
         if len(stack) > 1:
             self._isr_cycles += now - stack[1].acct_start
+        self.sched.clear_cpu()
         for ctx in stack:
-            if ctx.handle is not None:
-                self.sched.cancel(ctx.handle)
-            if ctx.wait_handle is not None:
+            if ctx.wait_handle is not None and ctx.wait_handle is not IN_SLOT:
                 self.sched.cancel(ctx.wait_handle)
             ctx.state = HALTED
             if ctx.gen is not None:
@@ -183,7 +184,6 @@ class CPU:
     def wake(self, ctx):
         if ctx.state != WAITING:
             return
-        ctx.wait = None
         ctx.wait_handle = None
         stack = self.stack
         if stack and stack[-1] is ctx:
@@ -201,19 +201,22 @@ class CPU:
                 cycle < sched.horizon or sched.quiet_until(cycle)):
             sched.now = cycle
             return True
-        ctx.wait_handle = sched.push(cycle, partial(self.wake, ctx), PRIO_CPU)
+        if stack and stack[-1] is ctx:
+            sched.set_cpu(cycle, self._wake_top_cb)
+            ctx.wait_handle = IN_SLOT
+        else:
+            ctx.wait_handle = sched.push(cycle, partial(self.wake, ctx), PRIO_CPU)
         return False
+
+    def _wake_top(self):
+        self.wake(self.stack[-1])
 
     # -- arbitration ------------------------------------------------------------------------
     def _best_pending(self):
-        """The request to take now: highest priority above the threshold, then lowest IRQ."""
-        best = None
-        thr = self.threshold
-        for s in self._requests:
-            p = s.priority
-            if p > thr and (best is None or p > best.priority or (p == best.priority and s.irq < best.irq)):
-                best = s
-        return best
+        """The request to take now, or None: the interrupt controller keeps the requests in the
+        order they are taken (priority, then natural order); the first must beat the threshold."""
+        reqs = self._requests
+        return reqs[0] if reqs and reqs[0].priority > self.threshold else None
 
     def request(self, src=None):
         """Arbitrate now: `src` raised a request (its flag, enable or priority changed with all three
@@ -224,14 +227,15 @@ class CPU:
         top = stack[-1]
         if top.phase == ENTRY and top.entry_cycle == self.sched.now and top.source is not None:
             # Requests of one cycle are arbitrated together: undo this cycle's entry, choose again.
-            self.sched.cancel(top.handle)
+            self.sched.clear_cpu()
             stack.pop()
+            top.source.ctx = top
             self._set_ipl(top.prev_ipl)
         elif src is not None and src.priority <= self.threshold:
             return
-        best = self._best_pending()
-        if best is not None:
-            self._enter(best)
+        reqs = self._requests
+        if reqs and reqs[0].priority > self.threshold:       # _best_pending
+            self._enter(reqs[0])
         elif stack[-1] is not top:
             self._resume_top()
 
@@ -244,14 +248,26 @@ class CPU:
                 f"no ISR is attached (the part would jump to the default interrupt vector)")
         stack = self.stack
         top = stack[-1]
-        if top.state == COST:
-            sched.cancel(top.handle)
+        st = top.state
+        if st == COST:
+            sched.clear_cpu()
             top.remaining = top.end - now
             top.state = PREEMPTED
+        elif st == WAITING and top.wait_handle is IN_SLOT:
+            top.wait_handle = sched.cpu_to_heap(partial(self.wake, top))
         depth = len(stack)
         if depth == 1:
             self._end_idle()
-        ctx = Context(src, None, ENTRY, self.ipl, src.flag_cycle, now)
+        ctx = src.ctx
+        if ctx is None:                 # in service already (re-entered), or dropped by a reset
+            ctx = Context(src, None, ENTRY, self.ipl, src.flag_cycle, now)
+        else:                           # its context, reused: back in src.ctx when it returns
+            src.ctx = None
+            ctx.phase = ENTRY
+            ctx.prev_ipl = self.ipl
+            ctx.flag_cycle = src.flag_cycle
+            ctx.entry_cycle = ctx.acct_start = now
+            ctx.nested = 0
         stack.append(ctx)
         if depth > src.max_nesting:
             src.max_nesting = depth
@@ -260,7 +276,7 @@ class CPU:
         self._set_ipl(7 if self.nstdis else src.priority)
         ctx.state = COST
         ctx.end = end = now + self.entry_latency_cycles
-        ctx.handle = sched.push(end, self._begin_cb, PRIO_CPU)
+        sched.set_cpu(end, self._begin_cb)
 
     # -- running routines -------------------------------------------------------------------------
     def _begin(self):
@@ -268,8 +284,7 @@ class CPU:
         ctx = self.stack[-1]
         src = ctx.source
         lat = self.sched.now - ctx.flag_cycle
-        counts = src.latency.counts
-        counts[lat] = counts.get(lat, 0) + 1
+        src.latency[lat] += 1
         src.count += 1
         ctx.phase = BODY
         ctx.state = RUN
@@ -305,7 +320,7 @@ class CPU:
                             continue
                         ctx.state = COST
                         ctx.end = end
-                        ctx.handle = sched.push(end, self._resume_cb, PRIO_CPU)
+                        sched.set_cpu(end, self._resume_cb)
                         return
                 elif v < 0:
                     raise ValueError(f"{self._name(ctx)} yielded a negative cost {v}")
@@ -330,13 +345,11 @@ class CPU:
                                 f"or a wait object")
             ctx.state = WAITING
             ctx.satisfied = False
-            ctx.wait = v
             if arm(self, ctx):
                 if not on_top:
                     ctx.satisfied = True
                     return
                 ctx.state = RUN
-                ctx.wait = None
                 continue
             return
         # the generator is exhausted: main has returned or the ISR's RETFIE starts
@@ -358,7 +371,7 @@ class CPU:
             return
         ctx.state = COST
         ctx.end = end
-        ctx.handle = sched.push(end, self._retfie_cb, PRIO_CPU)
+        sched.set_cpu(end, self._retfie_cb)
 
     def _exit(self, ctx):
         """RETFIE has ended: pop `ctx` (the top), restore the IPL, take the next request or resume."""
@@ -366,6 +379,8 @@ class CPU:
         stack = self.stack
         stack.pop()
         src = ctx.source
+        src.ctx = ctx
+        ctx.gen = None
         duration = now - ctx.acct_start
         busy = duration - ctx.nested
         src.service_total += busy
@@ -379,11 +394,10 @@ class CPU:
         if self.trace is not None:
             self.trace.isr_exit(src)
         self._set_ipl(ctx.prev_ipl)
-        if self._requests:
-            best = self._best_pending()
-            if best is not None:
-                self._enter(best)
-                return
+        reqs = self._requests
+        if reqs and reqs[0].priority > self.threshold:       # _best_pending
+            self._enter(reqs[0])
+            return
         self._resume_top()
 
     def _resume_top(self):
@@ -397,7 +411,7 @@ class CPU:
         elif st == PREEMPTED:
             top.state = COST
             top.end = end = self.sched.now + top.remaining
-            top.handle = self.sched.push(end, self._phase_cb[top.phase], PRIO_CPU)
+            self.sched.set_cpu(end, self._phase_cb[top.phase])
         elif st == WAITING:
             if top.satisfied:
                 top.satisfied = False

@@ -14,7 +14,7 @@ from .stats import LatencyHistogram
 class Source:
     __slots__ = ("name", "irq", "flag", "enabled", "priority", "flag_cycle", "isr", "count", "missed",
                  "latency", "service_total", "service_max", "max_nesting", "waiters", "owner_hook",
-                 "trace_id")
+                 "trace_id", "rank", "ctx")
 
     def __init__(self, name, irq):
         self.name = name
@@ -22,6 +22,7 @@ class Source:
         self.isr = None
         self.trace_id = 0
         self.owner_hook = None  # peripheral told when firmware clears the flag or enables the source
+        self.ctx = None         # the CPU's context for this ISR while it is not in service
         self.reset()
         self.clear_stats()
 
@@ -29,6 +30,7 @@ class Source:
         self.flag = 0
         self.enabled = 0
         self.priority = 4  # DS70135 sec 5: IPCx fields reset to 100
+        self.rank = (7 - 4) << 6 | self.irq   # arbitration order: priority, then natural order
         self.flag_cycle = 0
         self.waiters = []
 
@@ -72,7 +74,9 @@ class InterruptController:
         self.sources = {name: Source(name, irq) for name, irq in IRQS.items()}
         self.by_irq = {s.irq: s for s in self.sources.values()}
         # the sources requesting an interrupt: flag, enable and priority > 0 all set (few at a
-        # time; the CPU arbitrates among them). Every change of the three keeps this list exact.
+        # time), in the order the CPU takes them: highest priority first, then lowest IRQ number
+        # (natural order). Every change of the three keeps this list exact; the CPU takes
+        # requests[0] when its priority beats the threshold.
         self.requests = []
         self._flag_regs = {f"IFS{i}": [] for i in range(3)}
         self._enable_regs = {f"IEC{i}": [] for i in range(3)}
@@ -125,7 +129,7 @@ class InterruptController:
         src.flag = 1
         src.flag_cycle = self.sched.now
         if src.enabled and src.priority:
-            self.requests.append(src)
+            self._add_request(src)
         if self.trace is not None:
             self.trace.flag(src, 1)
         if src.waiters:
@@ -160,7 +164,7 @@ class InterruptController:
             src.enabled = value
             if src.flag and src.priority:
                 if value:
-                    self.requests.append(src)
+                    self._add_request(src)
                 else:
                     self.requests.remove(src)
             if src.owner_hook is not None:
@@ -172,13 +176,22 @@ class InterruptController:
         old = src.priority
         if value != old:
             src.priority = value
-            if src.flag and src.enabled and not (old and value):
-                if value:
-                    self.requests.append(src)
-                else:
+            src.rank = (7 - value) << 6 | src.irq
+            if src.flag and src.enabled:
+                if old:
                     self.requests.remove(src)
-            if src.flag and src.enabled and value:
-                self.cpu.request(src)
+                if value:
+                    self._add_request(src)
+                    self.cpu.request(src)
+
+    def _add_request(self, src):
+        """Insert `src` in the CPU's order (the list holds a handful at most)."""
+        reqs = self.requests
+        rank = src.rank
+        i = len(reqs)
+        while i and reqs[i - 1].rank > rank:
+            i -= 1
+        reqs.insert(i, src)
 
     # -- register views --------------------------------------------------------------------
     def _reader(self, reg, kind):

@@ -19,6 +19,12 @@ This module owns the entry format; everything else goes through its methods:
 - `limit`: how far the CPU may run on: the end of the current `run_until` while a CPU entry runs;
   the entry's own cycle while a peripheral's entry runs (it may still have work to do at that cycle
   after it woke a routine) and outside runs.
+- The CPU's slot: the one pending resumption of the routine on top of the CPU's stack (the end of
+  an entry latency, a cost, RETFIE, a busy-wait with a known end) is kept out of the heap:
+  `set_cpu(cycle, fn)` takes an insertion number like `push` and `run_until` runs it in its place
+  among the heap's entries (cycle, then priority PRIO_CPU, then insertion number), as if it had
+  been pushed; `clear_cpu()` withdraws it; `cpu_to_heap(fn)` moves it into the heap unchanged (a
+  routine preempted while its wake-up is pending keeps its place).
 """
 import heapq
 
@@ -48,7 +54,8 @@ class Event(list):
 
 
 class Scheduler:
-    __slots__ = ("now", "fcy_hz", "_heap", "_seq", "events_run", "limit", "horizon")
+    __slots__ = ("now", "fcy_hz", "_heap", "_seq", "events_run", "limit", "horizon",
+                 "cpu_at", "_cpu_seq", "_cpu_fn")
 
     def __init__(self, fcy_hz: int = 7_372_800):
         self.now = 0
@@ -58,6 +65,9 @@ class Scheduler:
         self.events_run = 0
         self.limit = 0
         self.horizon = NEVER
+        self.cpu_at = NEVER          # the CPU's slot: cycle (NEVER: empty), insertion number, fn
+        self._cpu_seq = 0
+        self._cpu_fn = None
 
     # -- entries ---------------------------------------------------------------------------------
     def push(self, cycle: int, fn, priority: int = PRIO_PERIPHERAL) -> list:
@@ -99,6 +109,23 @@ class Scheduler:
     def entry_cycle(entry) -> int:
         return entry[0]
 
+    # -- the CPU's slot ---------------------------------------------------------------------------
+    def set_cpu(self, cycle: int, fn) -> None:
+        """The CPU resumes with `fn()` at `cycle`, at priority PRIO_CPU (the slot must be empty)."""
+        self._seq = seq = self._seq + 1
+        self.cpu_at = cycle
+        self._cpu_seq = seq
+        self._cpu_fn = fn
+
+    def clear_cpu(self) -> None:
+        self.cpu_at = NEVER
+
+    def cpu_to_heap(self, fn) -> list:
+        """Move the slot's resumption into the heap as an entry running `fn` (its place kept)."""
+        entry = self.push_reserved(self.cpu_at, self._cpu_seq, fn, PRIO_CPU)
+        self.cpu_at = NEVER
+        return entry
+
     def at(self, cycle: int, fn, priority: int = PRIO_PERIPHERAL) -> Event:
         if cycle < self.now:
             raise ValueError(f"Scheduler.at: cycle {cycle} is in the past (now {self.now})")
@@ -114,12 +141,13 @@ class Scheduler:
 
     # -- time ------------------------------------------------------------------------------------
     def next_cycle(self):
-        """Cycle of the next live entry, or None."""
+        """Cycle of the next live entry (the CPU's slot included), or None."""
         heap = self._heap
         while heap and heap[0][3] is None:
             _heappop(heap)
-        self.horizon = heap[0][0] if heap else NEVER
-        return heap[0][0] if heap else None
+        self.horizon = h = heap[0][0] if heap else NEVER
+        h = min(h, self.cpu_at)
+        return None if h == NEVER else h
 
     def quiet_until(self, cycle: int) -> bool:
         """True if nothing can happen before or at `cycle` within the current run: no live entry
@@ -142,10 +170,22 @@ class Scheduler:
         pop = _heappop
         n = 0
         self.limit = cycle
-        h = self.horizon
-        while h <= cycle:
+        while True:
+            h = self.horizon
+            c = self.cpu_at
+            if c < h or (c == h and c != NEVER and heap[0][1] and heap[0][2] > self._cpu_seq):
+                if c > cycle:
+                    break
+                # the CPU's slot comes first: it runs where its entry would have
+                self.now = c
+                self.cpu_at = NEVER
+                self.limit = cycle
+                self._cpu_fn()
+                continue
+            if h > cycle:
+                break
             ev = pop(heap)
-            h = self.horizon = heap[0][0] if heap else NEVER
+            self.horizon = heap[0][0] if heap else NEVER
             fn = ev[3]
             if fn is None:
                 continue
@@ -156,7 +196,6 @@ class Scheduler:
             # may wake a routine and still have work to do at this cycle after it.
             self.limit = cycle if ev[1] else t
             fn()
-            h = self.horizon
         self.events_run += n
         self.now = cycle
         self.limit = cycle

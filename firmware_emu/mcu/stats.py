@@ -2,19 +2,22 @@
 from dataclasses import asdict, dataclass
 
 
-class LatencyHistogram:
+class LatencyHistogram(dict):
     """Exact histogram {cycles: count}: bounded by the number of distinct latencies, exact p99.
 
-    Adding a sample is one dict update (the CPU does it inline at each ISR entry); the count, sum,
-    min and max are derived from the histogram when asked for."""
-    __slots__ = ("counts",)
+    `h[v] += 1` adds a sample (the CPU does it at each ISR entry: a missing value counts 0); the
+    count, sum, min and max are derived from the histogram when asked for."""
+    __slots__ = ()
 
-    def __init__(self):
-        self.counts = {}
+    def __missing__(self, v):
+        return 0
 
     def add(self, v):
-        c = self.counts
-        c[v] = c.get(v, 0) + 1
+        self[v] += 1
+
+    @property
+    def counts(self):
+        return self
 
     @property
     def n(self):
