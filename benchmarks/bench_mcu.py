@@ -83,7 +83,7 @@ def report(tx, virtual_s, repeat):
     print(f"per CPU second       {virtual_s / min(cpus):.1f}x   (process time, less sensitive to other "
           f"processes on the shared cores)")
     print(f"scheduler events     {ev}  ({ev / virtual_s:.0f} per virtual s, {ev / best:.0f} per wall s)")
-    print(f"radio bytes sent     {radio[0]}  UART1 TX overflows {mcu.uart1.tx_overflows}  "
+    print(f"radio bytes sent     {radio.frames_sent}  UART1 TX overflows {mcu.uart1.tx_overflows}  "
           f"UART2 overruns {mcu.uart2.rx_overruns}")
     st = mcu.stats()
     print(f"CPU load             {st.cpu_load * 100:.2f} %   max nesting {st.max_nesting}")

@@ -48,7 +48,7 @@ def run(tl, tx, virtual_s):
     t0 = time.process_time()
     mcu.run_for(virtual_s)
     cpu = time.process_time() - t0
-    return cpu, (mcu.stats().to_dict(), dict(acc), radio[0], mcu.uart2.rx_overruns)
+    return cpu, (mcu.stats().to_dict(), dict(acc), radio.frames_sent, mcu.uart2.rx_overruns)
 
 
 def _number(kind, minimum):

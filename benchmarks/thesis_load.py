@@ -41,8 +41,6 @@ def build(seed=1, tx="busy"):
     gps = Wire("gps", mcu.fcy_hz)
     u1.connect(tx=radio)
     u2.connect(rx=gps)
-    radio_bytes = [0]
-    radio.connect(lambda f: radio_bytes.__setitem__(0, radio_bytes[0] + 1))
     for ch, v in enumerate((2.5, 2.6, 2.4, 1.25, 2.52)):
         adc.attach(ch, lambda t, v=v: v + 0.01 * ((int(t * 1000) % 7) - 3))
     acc = {"adc": 0, "gps": 0, "ic": 0, "ic_periods": [], "t3": 0, "pwm": 0}
@@ -191,4 +189,4 @@ def build(seed=1, tx="busy"):
             k += 1
 
     ic1.attach(anemometer())
-    return mcu, acc, radio_bytes
+    return mcu, acc, radio

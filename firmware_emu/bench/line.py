@@ -11,58 +11,50 @@ transmitter): the receiver keeps them pending until they complete.
 """
 from __future__ import annotations
 
-from collections import deque
-
 from firmware_emu.mcu.wire import FRAME_BITS
 
 __all__ = ["LineReceiver", "LineSender"]
 
 
 class LineReceiver:
-    """Collects the bytes of one Wire as they complete. `listeners` get each completed chunk."""
+    """Collects the bytes of one Wire as they complete (a reader of the wire: nothing is spent
+    per byte until `take`)."""
 
     def __init__(self, wire, baud: float, tolerance: float = 0.02):
         self.wire = wire
         self.baud = baud
         self.tolerance = tolerance
-        self._pending: deque = deque()     # (end_cycle, start_cycle, byte)
+        self._in = wire.reader()
         self.bytes = 0
-        self.baud_mismatches = 0           # frames sent at a baud this end would not read
-        self.retracted = 0
-        self._last_baud = None             # the last frame's baud, whether it mismatched, its length
+        self.baud_mismatches = 0           # frames taken that were sent at a baud this end would not read
+        self._last_baud = None             # the last frame's baud and whether it mismatched
         self._last_mismatch = False
-        self._frame_cycles = 0.0
-        wire.connect_raw(self._on_frame, self._on_retract)
 
-    def _on_frame(self, start: int, byte: int, baud: float) -> None:
-        if baud != self._last_baud:        # a line keeps its baud: the per-baud work is cached
-            self._last_baud = baud
-            self._last_mismatch = abs(baud - self.baud) > self.tolerance * self.baud
-            self._frame_cycles = FRAME_BITS * self.wire.fcy_hz / baud
-        if self._last_mismatch:
-            self.baud_mismatches += 1
-        self._pending.append((start + self._frame_cycles, start, byte))
-
-    def _on_retract(self, from_cycle: int) -> None:
-        keep = deque(p for p in self._pending if p[1] < from_cycle)
-        self.retracted += len(self._pending) - len(keep)
-        self._pending = keep
+    @property
+    def retracted(self) -> int:
+        """Frames withdrawn by the sender before they completed."""
+        return self._in.retracted
 
     def take(self, cycle: int) -> bytes:
         """The bytes whose stop bit ended at or before `cycle`."""
-        p = self._pending
-        if not p or p[0][0] > cycle:
+        frames = self._in.take(cycle)
+        if not frames:
             return b""
-        out = bytearray()
-        put, pop = out.append, p.popleft
-        while p and p[0][0] <= cycle:
-            put(pop()[2])
-        self.bytes += len(out)
-        return bytes(out)
+        if frames[0][2] != self._last_baud or frames[-1][2] != self._last_baud:
+            for f in frames:
+                if f[2] != self._last_baud:    # a line keeps its baud: checked when it changes
+                    self._last_baud = f[2]
+                    self._last_mismatch = abs(f[2] - self.baud) > self.tolerance * self.baud
+                if self._last_mismatch:
+                    self.baud_mismatches += 1
+        elif self._last_mismatch:
+            self.baud_mismatches += len(frames)
+        self.bytes += len(frames)
+        return bytes([f[1] for f in frames])
 
     def next_end(self) -> float | None:
         """Cycle at which the next pending byte completes, or None."""
-        return self._pending[0][0] if self._pending else None
+        return self._in.next_end()
 
 
 class LineSender:
@@ -81,11 +73,11 @@ class LineSender:
             return int(self._free)
         t = max(float(cycle), self._free)
         step = self.frame_cycles
-        send = self.wire.put
-        baud = self.baud
-        for b in data:
-            send(int(round(t)), b, baud)
+        starts = []
+        for _ in data:
+            starts.append(int(round(t)))
             t += step
+        self.wire.put_many(starts, data, self.baud)
         self._free = t
         self.bytes += len(data)
         return int(round(t))

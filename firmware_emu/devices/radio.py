@@ -21,11 +21,14 @@ can prove that each injected error was caught downstream.
 
 Which faults apply to a byte is decided by its start cycle on `src`: `set_faults(faults, from_s)`
 changes them from a time on (the base timeline), `schedule_faults(start_s, end_s, faults)`
-overlays a window (the last scheduled window containing a byte wins). Decisions are made when the
-sender announces a byte (possibly a few bytes ahead of its start), so a change must be made
-before the bytes it concerns are written; the bench schedules `[faults]` at start-up. If the sender
-retracts frames (its transmitter disabled or reset), the link retracts them on `dst` and takes
-them out of its counters.
+overlays a window (the last scheduled window containing a byte wins). Bytes are taken through
+the link in the order the sender announced them, each once, so the random draws are the same
+whenever it happens: when `dst` has a listener that must hear of a byte as soon as it is
+announced (a UART: the uplink), at once; otherwise (the downlink, read by the bench's line ends)
+when something reads `dst` (the wire's upstream: `flush`), or before a fault change, a
+retraction or a look at the counters. A fault change applies to the bytes announced after it;
+the bench schedules `[faults]` at start-up. If the sender retracts frames (its transmitter
+disabled or reset), the link retracts them on `dst` and takes them out of its counters.
 """
 from __future__ import annotations
 
@@ -83,7 +86,7 @@ class RadioLink:
         self._counts = dict.fromkeys(_COUNTERS, 0)
         self._passed = 0        # bytes passed untouched (kept apart: the hot path adds one int)
         self.record = record
-        self.log: list[tuple[int, int, int | None, str]] = []
+        self._log: list[tuple[int, int, int | None, str]] = []
         self._base: list[tuple[int, RadioFaults]] = [(-1, params.faults)]
         self._base_keys = [-1]
         self._static: RadioFaults | None = params.faults   # set while one setting covers all time
@@ -93,12 +96,15 @@ class RadioLink:
         self._burst_left = 0                 # bits of a burst still to flip in the next bytes
         self._recent: deque = deque(maxlen=64)   # (start cycle, counter deltas) for retracts
         self.src = self.dst = None
+        self._in = None
+        self._eager = False
         self._fcy = None
 
     @property
     def stats(self) -> dict:
         """What the link did, a snapshot: bytes_in, bytes_out, bytes_dropped, bytes_lost_outage,
         bytes_corrupted, bits_flipped, bursts."""
+        self.flush(None)
         out = dict(self._counts)
         out["bytes_in"] += self._passed
         out["bytes_out"] += self._passed
@@ -111,8 +117,35 @@ class RadioLink:
         self.src, self.dst = src, dst
         self._fcy = dst.fcy_hz
         self.latency_cycles = round(self.params.latency_s * self._fcy)
-        src.connect_raw(self._on_frame, self._on_retract)
+        self._in = src.reader(on_retract=self._on_retract, before_retract=self._before_retract)
+        dst.set_upstream(self)
         return self
+
+    def far_end_listens(self) -> None:
+        """`dst` has a listener: relay each byte as it is announced from now on."""
+        if not self._eager:
+            self._eager = True
+            self.flush(None)
+            self.src.connect_batch(self._announced, self._announced_one)
+
+    def _announced(self, starts, data, baud) -> None:
+        self.flush(None)
+
+    def _announced_one(self, start, byte, baud) -> None:
+        self.flush(None)
+
+    def flush(self, cycle) -> None:
+        """Relay what `src` holds: every frame announced (None), or those that reach the far end
+        of `dst` by `cycle` (their stop bit on `src` ends by cycle - latency)."""
+        frames = self._in.take(None if cycle is None else cycle - self.latency_cycles)
+        if frames:
+            self._relay(frames)
+
+    @property
+    def log(self) -> list:
+        """With record=True, every byte touched: (start cycle, byte sent, byte delivered or None, kind)."""
+        self.flush(None)
+        return self._log
 
     def _cycle(self, t_s: float) -> int:
         if self._fcy is None:
@@ -122,6 +155,7 @@ class RadioLink:
     # -- fault control ----------------------------------------------------------------------------
     def set_faults(self, faults: RadioFaults, from_s: float) -> None:
         """From `from_s` on (and until changed), the link's faults are `faults`."""
+        self.flush(None)                      # what was announced keeps the faults it had
         c = self._cycle(from_s)
         i = bisect.bisect_right(self._base_keys, c)
         self._base[i:] = [(c, faults)]        # a later base change replaces anything after it
@@ -134,6 +168,7 @@ class RadioLink:
         if not end_s > start_s:
             raise ValueError(f"{self.name}: fault window must end after it starts "
                              f"({start_s!r} .. {end_s!r})")
+        self.flush(None)
         self._windows.append((self._cycle(start_s), self._cycle(end_s), faults))
         self._static = None
         self._transparent = False
@@ -159,21 +194,41 @@ class RadioLink:
         self._burst_gap = self._gap(f.burst_probability)
         self._bit_gap = self._gap(f.bit_error_rate)
 
-    def _on_frame(self, start: int, byte: int, baud: float) -> None:
+    def _relay(self, frames) -> None:
+        """Pass `frames` ((start, byte, baud, end) from `src`, in order) to `dst`, each with the
+        faults of its start cycle."""
+        lat = self.latency_cycles
+        baud = frames[0][2]
+        if frames[-1][2] != baud or any(f[2] != baud for f in frames):
+            i = next(k for k, f in enumerate(frames) if f[2] != baud)   # the sender changed rate
+            self._relay(frames[:i])
+            self._relay(frames[i:])
+            return
         if self._transparent:
             # the common case, kept cheap: no faults at any time (so no random draws either)
-            self.dst.put(start + self.latency_cycles, byte, baud)
-            self._passed += 1
-            self._recent.append((start, _CLEAN))
+            self._passed += len(frames)
+            self.dst.put_many([f[0] + lat for f in frames], bytes([f[1] for f in frames]), baud)
+            self._recent.extend([(f[0], _CLEAN) for f in frames[-64:]])
             return
+        starts = []
+        out_bytes = bytearray()
+        one = self._one
+        for start, byte, _, _ in frames:
+            out = one(start, byte)
+            if out is not None:
+                starts.append(start + lat)
+                out_bytes.append(out)
+        self.dst.put_many(starts, bytes(out_bytes), baud)
+
+    def _one(self, start: int, byte: int):
+        """The fate of one byte: what `dst` gets (None: lost); counted and, if asked, logged."""
         f = self._static or self.faults_at(start)
         if f is not self._faults:
             self._new_faults(f)
         if f.clean and not self._burst_left:      # the common case, kept cheap
-            self.dst.put(start + self.latency_cycles, byte, baud)
             self._passed += 1
             self._recent.append((start, _CLEAN))
-            return
+            return byte
         delta = {"bytes_in": 1}
         out = byte
         kind = ""
@@ -210,21 +265,27 @@ class RadioLink:
                 delta["bits_flipped"] = mask.bit_count()
                 kind = "corrupted"
         if out is not None:
-            self.dst.put(start + self.latency_cycles, out, baud)
             delta["bytes_out"] = 1
         stats = self._counts
         for k, v in delta.items():
             stats[k] += v
         self._recent.append((start, delta))
         if self.record and kind:
-            self.log.append((start, byte, out, kind))
+            self._log.append((start, byte, out, kind))
+        return out
 
-    def _on_retract(self, from_cycle: int) -> None:
+    def _before_retract(self, from_cycle: int) -> None:
+        self.flush(None)          # every byte announced meets its fate, as when it was announced
+
+    def _on_retract(self, from_cycle: int, withdrawn: int) -> None:
         self.dst.retract(from_cycle + self.latency_cycles)
         while self._recent and self._recent[-1][0] >= from_cycle:
             start, delta = self._recent.pop()
+            if delta is _CLEAN:
+                self._passed -= 1
+                continue
             for k, v in delta.items():
                 self._counts[k] -= v
             if self.record:
-                while self.log and self.log[-1][0] >= from_cycle:
-                    self.log.pop()
+                while self._log and self._log[-1][0] >= from_cycle:
+                    self._log.pop()

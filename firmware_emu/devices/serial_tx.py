@@ -54,14 +54,12 @@ class SerialTransmitter:
         first = math.ceil(t - 1e-9)
         t = float(first)
         step = self._step
-        put = self.wire.put
-        queue = self._queued.append
-        baud = self.baud
-        for b in data:
-            c = round(t)                    # an int (round of a float)
-            put(c, b, baud)
-            queue((c, b))
+        starts = []
+        for _ in data:
+            starts.append(round(t))         # an int (round of a float)
             t += step
+        self.wire.put_many(starts, data, self.baud)
+        self._queued.extend(zip(starts, data))
         self._free = t
         self.bytes_sent += len(data)
         return first

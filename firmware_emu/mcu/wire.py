@@ -2,19 +2,32 @@
 
 The receiver decides framing from the baud it is set to, so a mismatch produces framing errors
 and garbled bytes as on hardware. Frames on one wire never overlap (a sender finishes its stop
-bit before the next start bit). A sender may announce a frame before its start cycle (the MCU's
-UART announces each byte when firmware writes it) and may retract frames not yet started
-(transmitter disabled or reset).
+bit before the next start bit). A sender may announce frames before their start cycles (the MCU's
+UART announces each byte when firmware writes it, a device a whole message) and may retract frames
+not yet started (transmitter disabled or reset).
 
-Two ways to listen and to send, with the same frames in the same order: `connect(on_frame)`
-gets a `Frame` per byte and `send()` returns one; the model's own hot paths (UARTs, the radio,
-the bench's line ends, the device transmitters: ~5600 bytes per virtual second in a gondola run)
-use `connect_raw(fn(start_cycle, byte, baud))` and `put()`, which build no Frame object (a
-NamedTuple costs ~0.3 us to create, more than the rest of a send).
+Senders: `put(start, byte, baud)` one frame; `put_many(starts, data, baud)` a batch (one check
+pass, one call per listener); `send_bytes(start, data, baud)` back to back; `send` returns a
+`Frame`.
+
+Two kinds of far end:
+- listeners, called when frames are announced, in connection order: `connect(on_frame)` gets a
+  `Frame` per frame, `connect_raw(fn(start, byte, baud))` the fields, `connect_batch(fn(starts,
+  data, baud))` a whole batch at once (a UART receiver, which must schedule its stop-bit samples
+  as soon as it knows the frames). With two or more listeners a batch is handed out frame by frame,
+  each frame to every listener in turn, so the listeners see the same interleaving as with `put`.
+- readers (`reader()`), which take the frames later, when they need them: the bench's line ends,
+  taps and audits read completed bytes once per slice, and nothing is spent on them per byte as
+  the sender writes. The wire keeps the frames its readers have not taken (memory bounded by the
+  slowest reader's backlog).
+A relay (the radio) that reads one wire and puts onto another registers with `set_upstream`: a
+reader of the far wire first has the relay bring it up to date (`relay.flush(cycle)`), so
+frames flow only when someone downstream looks.
 """
 from typing import NamedTuple
 
 FRAME_BITS = 10  # 8N1: start + 8 data + stop
+_TRIM = 4096     # frames taken by every reader are dropped in chunks of this size
 
 
 class Frame(NamedTuple):
@@ -26,40 +39,120 @@ class Frame(NamedTuple):
 _new_tuple = tuple.__new__
 
 
+class WireReader:
+    """A far end that takes frames when it needs them: `take(cycle)` -> the frames whose stop
+    bit has ended by `cycle` (None: every frame announced), as (start, byte, baud, end) tuples in
+    wire order. A reader that takes frames before they end (a relay) is told of a retraction
+    first (`before_retract(from_cycle)`) and then (`on_retract(from_cycle, withdrawn)`) how many
+    of the frames it took were withdrawn."""
+    __slots__ = ("wire", "pos", "retracted", "on_retract", "before_retract")
+
+    def __init__(self, wire, on_retract=None, before_retract=None):
+        self.wire = wire
+        self.pos = wire._base + len(wire._frames)    # frames announced from now on
+        self.retracted = 0                           # frames withdrawn before this end read them
+        self.on_retract = on_retract
+        self.before_retract = before_retract
+
+    def take(self, cycle) -> list:
+        w = self.wire
+        if w._upstream is not None:
+            w._upstream.flush(cycle)
+        frames = w._frames
+        i = self.pos - w._base
+        n = len(frames)
+        if cycle is None:
+            j = n
+        else:
+            j = i
+            while j < n and frames[j][3] <= cycle:
+                j += 1
+        if j == i:
+            return []
+        self.pos += j - i
+        out = frames[i:j]
+        if j >= _TRIM:
+            w._trim()
+        return out
+
+    def next_end(self):
+        """Cycle at which the next frame not taken completes, or None."""
+        w = self.wire
+        if w._upstream is not None:
+            w._upstream.flush(None)
+        i = self.pos - w._base
+        return w._frames[i][3] if i < len(w._frames) else None
+
+
 class Wire:
     def __init__(self, name: str, fcy_hz: int = 7_372_800):
         self.name = name
         self.fcy_hz = fcy_hz
-        self._listeners = []         # fn(start_cycle, byte, baud), in connection order
+        self._listeners = []         # (fn(start, byte, baud), fn(starts, data, baud) or None)
         self._on_retract = []
+        self._readers = []
+        self._frames = []            # (start, byte, baud, end) not yet taken by every reader
+        self._base = 0               # index of _frames[0] in the wire's whole history
+        self._upstream = None
         self._last_end = -1.0
-        self.frames_sent = 0
+        self._sent = 0
         self._baud = None            # the baud of the last frame sent, and its frame length
         self._frame_cycles = 0.0
 
+    # -- far ends -------------------------------------------------------------------------------
     def connect(self, on_frame, on_retract=None):
         """`on_frame(frame)` is called for every frame sent; `on_retract(from_cycle)` when the sender
         withdraws the frames that start at or after `from_cycle`."""
-        self._listeners.append(lambda start_cycle, byte, baud: on_frame(_new_tuple(Frame, (start_cycle, byte, baud))))
-        if on_retract is not None:
-            self._on_retract.append(on_retract)
+        self.connect_raw(lambda start_cycle, byte, baud: on_frame(_new_tuple(Frame, (start_cycle, byte, baud))),
+                         on_retract)
 
     def connect_raw(self, on_bytes, on_retract=None):
         """`connect` with `on_bytes(start_cycle, byte, baud)`: the frame's fields as arguments."""
-        self._listeners.append(on_bytes)
+        self.connect_batch(None, on_bytes, on_retract)
+
+    def connect_batch(self, on_frames, on_bytes, on_retract=None):
+        """`on_frames(starts, data, baud)` for each batch (`on_bytes` for single frames)."""
+        self._listeners.append((on_bytes, on_frames))
         if on_retract is not None:
             self._on_retract.append(on_retract)
+        if self._upstream is not None:
+            self._upstream.far_end_listens()
+
+    @property
+    def listened(self) -> bool:
+        """True if some far end must hear of frames as they are announced."""
+        return bool(self._listeners)
+
+    def reader(self, on_retract=None, before_retract=None) -> WireReader:
+        r = WireReader(self, on_retract, before_retract)
+        self._readers.append(r)
+        return r
+
+    def set_upstream(self, relay) -> None:
+        """`relay.flush(cycle)` puts onto this wire what its source has up to `cycle` (None: all);
+        `relay.far_end_listens()` is called when this wire gets a listener (frames must then be
+        relayed as they are announced)."""
+        self._upstream = relay
+        if self._listeners:
+            relay.far_end_listens()
+
+    @property
+    def frames_sent(self) -> int:
+        if self._upstream is not None:
+            self._upstream.flush(None)
+        return self._sent
 
     def frame_cycles(self, baud: float) -> float:
         return FRAME_BITS * self.fcy_hz / baud
 
+    # -- senders --------------------------------------------------------------------------------
     def send(self, start_cycle: int, byte: int, baud: float) -> Frame:
         """Put a frame on the line (see `put`) and return it."""
         self.put(start_cycle, byte, baud)
         return _new_tuple(Frame, (start_cycle, byte, baud))       # Frame(...), without its __new__
 
-    def put(self, start_cycle: int, byte: int, baud: float) -> None:
-        """Put a frame on the line: checked, then handed to every listener."""
+    def _check(self, start_cycle, byte, baud):
+        """The frame's length (cycles, float): a checked frame that does not overlap the last."""
         if start_cycle.__class__ is not int:
             raise TypeError(f"wire {self.name}: start_cycle must be an int, got {start_cycle!r}")
         if not 0 <= byte <= 0xFF:
@@ -74,21 +167,73 @@ class Wire:
             raise ValueError(
                 f"wire {self.name}: frame at cycle {start_cycle} starts before the previous frame ends "
                 f"(cycle {self._last_end:.1f})")
-        self._last_end = start_cycle + self._frame_cycles
-        self.frames_sent += 1
-        for fn in self._listeners:
+        self._last_end = end = start_cycle + self._frame_cycles
+        return end
+
+    def put(self, start_cycle: int, byte: int, baud: float) -> None:
+        """Put a frame on the line: checked, kept for the readers, handed to every listener."""
+        end = self._check(start_cycle, byte, baud)
+        self._sent += 1
+        if self._readers:
+            self._frames.append((start_cycle, byte, baud, end))
+        for fn, _ in self._listeners:
             fn(start_cycle, byte, baud)
+
+    def put_many(self, starts, data, baud: float) -> None:
+        """Put frames `data[i]` at `starts[i]` (in order), as `put` would one by one."""
+        if not data:
+            return
+        keep = self._frames.append if self._readers else None
+        check = self._check
+        for start, byte in zip(starts, data):
+            end = check(start, byte, baud)
+            if keep is not None:
+                keep((start, byte, baud, end))
+        self._sent += len(data)
+        listeners = self._listeners
+        if len(listeners) == 1 and listeners[0][1] is not None:
+            listeners[0][1](starts, data, baud)
+        elif listeners:
+            for start, byte in zip(starts, data):
+                for fn, _ in listeners:
+                    fn(start, byte, baud)
 
     def send_bytes(self, start_cycle: int, data: bytes, baud: float) -> int:
         """Send bytes back to back from `start_cycle`; returns the cycle after the last stop bit."""
         t = float(start_cycle)
         step = self.frame_cycles(baud)
-        for b in data:
-            self.put(int(round(t)), b, baud)
+        starts = []
+        for _ in data:
+            starts.append(int(round(t)))
             t += step
+        self.put_many(starts, data, baud)
         return int(round(t))
 
     def retract(self, from_cycle: int) -> None:
+        readers = self._readers
+        for r in readers:
+            if r.before_retract is not None:
+                r.before_retract(from_cycle)
+        frames = self._frames
+        n = len(frames)
+        while frames and frames[-1][0] >= from_cycle:
+            frames.pop()
+        top = self._base + len(frames)
+        for r in readers:
+            withdrawn = 0
+            if r.pos > top:                 # a relay took them ahead of their time
+                withdrawn = r.pos - top
+                r.pos = top
+            r.retracted += n - len(frames) - withdrawn
+            if r.on_retract is not None:
+                r.on_retract(from_cycle, withdrawn)
         for fn in self._on_retract:
             fn(from_cycle)
         self._last_end = min(self._last_end, float(from_cycle))
+
+    def _trim(self) -> None:
+        """Drop the frames every reader has taken."""
+        low = min(r.pos for r in self._readers) - self._base
+        if low > 0:
+            del self._frames[:low]
+            self._base += low

@@ -8,7 +8,11 @@ conversions ADIF is set and the buffer pointer returns to ADCBUF0 (or toggles ha
 With CSCNA = 1, CH0+ steps through the inputs selected in ADCSSL, lowest first, restarting at each
 interrupt. Conversion start (SSRC): 000 clearing SAMP, 010 Timer3 period match, 011 PWM special
 event, 111 internal counter (auto-convert); 001 (INT0) is not modelled.
-One event per conversion: its end (auto-convert takes its sample when that event runs).
+One event per conversion, its end (auto-convert takes its sample when that event runs): a
+conversion's place among the other events of its cycle is observable (a routine woken by another
+peripheral at that cycle reads DONE and ADCBUFn as they stand), so a scan is not folded into one
+event. What each conversion needs from ADCON1/2/3, ADCHS, ADCSSL and ADPCFG is kept as fields,
+refreshed when one of them is written (`_config_changed`), so a conversion end reads no register.
 """
 import math
 
@@ -58,6 +62,7 @@ class ADC:
         sfr.own("ADCON3", write=self._write_plain("ADCON3"))
         sfr.own("ADCSSL", write=self._write_plain("ADCSSL"))
         sfr.own("ADCHS", write=self._write_plain("ADCHS"))
+        sfr.own("ADPCFG", write=self._write_plain("ADPCFG"))
         self.reset()
 
     def attach(self, channel, volts, time_unit="s"):
@@ -85,6 +90,27 @@ class ADC:
         self._auto_conv = None
         self._sample_start = 0
         self._watch(False, False)
+        self._config_changed()
+
+    def _config_changed(self):
+        """Cache what a conversion needs from the configuration registers (their current values)."""
+        values = self.sfr.values
+        c1, c2, chs = values["ADCON1"], values["ADCON2"], values["ADCHS"]
+        self._form = (c1 >> 8) & 3                  # FORM: 0 = integer
+        self._per_interrupt = ((c2 >> 2) & 0xF) + 1  # SMPI + 1 conversions per ADIF
+        self._bufm = c2 & 2                          # BUFM: two 8-word halves
+        self._alts = c2 & 1                          # ALTS: MUX A and B alternate
+        self._mux_a = chs & 0xF
+        self._mux_b = (chs >> 8) & 0xF
+        ssl = values["ADCSSL"] & 0x1FF
+        if c2 & (1 << 10) and ssl:                   # CSCNA: scan ADCSSL, lowest first
+            chans = self._scan_lists.get(ssl)
+            if chans is None:
+                chans = self._scan_lists[ssl] = tuple(i for i in range(N_INPUTS) if ssl >> i & 1)
+            self._scan = chans
+        else:
+            self._scan = None
+        self._digital = values["ADPCFG"]             # 1 = digital pin: converts as 0
 
     # -- registers ----------------------------------------------------------------------------
     def _write_plain(self, name):
@@ -94,6 +120,7 @@ class ADC:
             if name == "ADCON2" and (v >> 8) & 3:
                 raise ADCConfigError(f"ADCON2.CHPS={(v >> 8) & 3}: only CH0 (CHPS = 00) is modelled")
             self.sfr.poke(name, (v & spec.write_mask) | (self.sfr.values[name] & spec.readonly_mask))
+            self._config_changed()
         return write
 
     def _write_adcon1(self, v):
@@ -103,6 +130,7 @@ class ADC:
             raise ADCConfigError(f"ADCON1.SSRC={ssrc:03b}: only 000, 010, 011 and 111 are modelled "
                                  f"(001 = INT0 trigger is not)")
         self.sfr.values["ADCON1"] = v & self._adcon1_write_mask
+        self._config_changed()
         adon = bool(v & 0x8000)
         if not adon:
             if self._handle is not None:
@@ -181,78 +209,11 @@ class ADC:
         return timing
 
     def _auto_end(self):
-        """End of an auto-convert conversion: `_channel`, `_sample`, `_finish` and the restart by
-        `_start_sampling` written out in one call (under the thesis load this runs 1000 times per
-        virtual second); the copies must stay equal to those methods."""
-        values = self.sfr.values
-        c2 = values["ADCON2"]
-        if c2 & 1 and self._alt_b:                # _channel
-            ch = (values["ADCHS"] >> 8) & 0xF
-        elif c2 & (1 << 10):
-            ssl = values["ADCSSL"] & 0x1FF
-            if ssl:
-                chans = self._scan_lists.get(ssl)
-                if chans is None:
-                    chans = self._scan_lists[ssl] = tuple(i for i in range(N_INPUTS) if ssl >> i & 1)
-                ch = chans[self._scan_i % len(chans)]
-            else:
-                ch = values["ADCHS"] & 0xF
-        else:
-            ch = values["ADCHS"] & 0xF
-        fn = self.inputs[ch] if ch < N_INPUTS else None      # _sample at the hold instant
-        if fn is None or (values["ADPCFG"] >> ch) & 1:
-            code = 0
-        else:
-            conv = self._auto_conv
-            v = fn(conv / self.fcy_hz if self._input_units[ch] == "s" else conv)
-            code = math.floor(v * 1024 / self.vref_volts)
-            code = 0 if code < 0 else (1023 if code > 1023 else code)
+        """End of an auto-convert conversion: its sample was held at `_auto_conv`."""
+        ch = self._channel()
+        code = self._sample(ch, self._auto_conv)
         self._auto_conv = None
-        self._handle = None                       # _finish
-        c1 = values["ADCON1"]
-        ptr = self._ptr
-        values[BUFFERS[(8 * self._half if c2 & 2 else 0) + ptr]] = code if not c1 & 0x300 else self._format(code)
-        self.conversions += 1
-        if self.trace is not None:
-            self.trace.periph("ADC", f"AN{ch}", code)
-        self._ptr = ptr = ptr + 1
-        self._count = count = self._count + 1
-        self._scan_i += 1
-        if c2 & 1:
-            self._alt_b = not self._alt_b
-        c1 |= 1                                   # DONE
-        interrupt = count >= ((c2 >> 2) & 0xF) + 1   # SMPI + 1 conversions
-        if interrupt:
-            self._count = 0
-            self._ptr = 0
-            self._scan_i = 0
-            self._alt_b = False
-            if c2 & 2:
-                self._half ^= 1
-                values["ADCON2"] = (c2 & ~0x80) | (0x80 if self._half else 0)
-        elif ptr >= (8 if c2 & 2 else 16):
-            self._ptr = 0
-        values["ADCON1"] = c1
-        self.state = IDLE
-        if c1 & 4:
-            if (c1 >> 5) & 7 == SSRC_AUTO:        # _start_sampling, auto-convert
-                sched = self.sched
-                now = sched.now
-                self.state = SAMPLING
-                self._sample_start = now
-                values["ADCON1"] = c1 | 2
-                c3 = values["ADCON3"]
-                timing = self._auto_timing.get(c3)
-                if timing is None:
-                    timing = self._auto_timing_of(c3)
-                self._auto_conv = conv = now + timing[0]
-                self._handle = sched.push(conv + timing[1], self._auto_end_cb)
-            else:
-                self._start_sampling()
-        if interrupt:
-            self.ic.raise_flag(self.src)
-        if self._waiters:
-            notify_all(self._waiters)
+        self._finish(ch, code)
 
     def _read_adcon1(self):
         v = self.sfr.values["ADCON1"]
@@ -266,20 +227,14 @@ class ADC:
             self._start_conversion()
 
     def _channel(self):
-        values = self.sfr.values
-        c2 = values["ADCON2"]
-        chs = values["ADCHS"]
-        if c2 & 1 and self._alt_b:          # ALTS: every other sample uses MUX B
-            return (chs >> 8) & 0xF
-        if c2 & (1 << 10):                   # CSCNA: scan ADCSSL, lowest first
-            ssl = values["ADCSSL"] & 0x1FF
-            if not ssl:
-                return chs & 0xF
-            chans = self._scan_lists.get(ssl)
-            if chans is None:
-                chans = self._scan_lists[ssl] = tuple(i for i in range(N_INPUTS) if ssl >> i & 1)
-            return chans[self._scan_i % len(chans)]
-        return chs & 0xF
+        """The input CH0+ converts now: MUX B on every other sample with ALTS, else the scan's
+        next input with CSCNA, else MUX A."""
+        if self._alts and self._alt_b:
+            return self._mux_b
+        scan = self._scan
+        if scan is not None:
+            return scan[self._scan_i % len(scan)]
+        return self._mux_a
 
     def _start_conversion(self):
         now = self.sched.now
@@ -293,10 +248,9 @@ class ADC:
 
     def _sample(self, ch, cycle):
         fn = self.inputs[ch] if ch < N_INPUTS else None
-        if fn is None or (self.sfr.values["ADPCFG"] >> ch) & 1:
+        if fn is None or (self._digital >> ch) & 1:
             return 0   # unconnected, or the pin is configured digital
-        t = cycle / self.fcy_hz if self._input_units[ch] == "s" else cycle
-        v = fn(t)
+        v = fn(cycle / self.fcy_hz if self._input_units[ch] == "s" else cycle)
         code = math.floor(v * 1024 / self.vref_volts)
         return 0 if code < 0 else (1023 if code > 1023 else code)
 
@@ -319,29 +273,29 @@ class ADC:
         """A conversion of input `ch` gave `code`: store it, count it, interrupt after SMPI + 1."""
         self._handle = None
         values = self.sfr.values
-        c2 = values["ADCON2"]
-        smpi = (c2 >> 2) & 0xF
-        base = 8 * self._half if c2 & 2 else 0
-        values[BUFFERS[base + self._ptr]] = code if not values["ADCON1"] & 0x300 else self._format(code)
+        bufm = self._bufm
+        ptr = self._ptr
+        values[BUFFERS[(8 * self._half if bufm else 0) + ptr]] = code if not self._form else self._format(code)
         self.conversions += 1
         if self.trace is not None:
             self.trace.periph("ADC", f"AN{ch}", code)
-        self._ptr += 1
+        self._ptr = ptr = ptr + 1
         self._count = count = self._count + 1
         self._scan_i += 1
-        if c2 & 1:
+        if self._alts:
             self._alt_b = not self._alt_b
         c1 = values["ADCON1"] | 1               # DONE
-        interrupt = count >= smpi + 1
+        interrupt = count >= self._per_interrupt
         if interrupt:
             self._count = 0
             self._ptr = 0
             self._scan_i = 0
             self._alt_b = False
-            if c2 & 2:                           # BUFM: fill the other half next; BUFS tells which
+            if bufm:                             # BUFM: fill the other half next; BUFS tells which
                 self._half ^= 1
+                c2 = values["ADCON2"]
                 values["ADCON2"] = (c2 & ~0x80) | (0x80 if self._half else 0)
-        elif self._ptr >= (8 if c2 & 2 else 16):
+        elif ptr >= (8 if bufm else 16):
             self._ptr = 0
         values["ADCON1"] = c1
         self.state = IDLE

@@ -12,7 +12,10 @@ One hand-over, at most one rise: a pending flag event is the earliest hand-over 
 is kept (several bytes written in one cycle each get theirs), and a hand-over that has happened is
 never scheduled again (a flag cleared in the cycle of a hand-over stays cleared).
 
-Receive: each frame on the RX wire becomes one event at the receiver's stop-bit sample. The
+Receive: each frame on the RX wire becomes one event at the receiver's stop-bit sample: frames
+arrive in batches (a device announces a whole message), and only the earliest pending frame has
+its scheduler entry; the others wait with the insertion numbers taken when they arrived
+(`Scheduler.reserve`), so each runs where it would have if all had been scheduled at once. The
 receiver samples the line itself, at its own bit time, three times per bit at 16x-clock ticks
 `RX_SAMPLE_TICKS` (majority vote), starting at the frame's start edge; so a sender whose baud
 differs from the receiver's by more than about 5 % garbles bits and/or reads a 0 stop bit
@@ -103,7 +106,8 @@ class UART:
         self.rx_overruns = 0    # words lost to OERR
         self.rx_framing_errors = 0
         self._rx_fifo = deque()
-        self._rx_pending = deque()
+        self._rx_pending = deque()   # (sampling start, frame, stop-bit sample cycle, insertion number)
+        self._rx_entry = None        # the scheduler entry of the first pending frame
         # frames on the RX wire that a pending or future stop-bit sample may still read, in start
         # order, as (start, byte, baud, end): pruned by time, not by count, since a sender may
         # announce a whole message ahead (devices/serial_tx.py)
@@ -119,7 +123,7 @@ class UART:
             self.tx_wire = tx
         if rx is not None:
             self.rx_wire = rx
-            rx.connect_raw(self._on_frame, self._on_retract)
+            rx.connect_batch(self._on_frames, self._on_frame, self._on_retract)
 
     def reset(self):
         # _tx_end is kept: a byte already in the shift register finishes on the line (as for
@@ -130,8 +134,9 @@ class UART:
             self._tx_flag_event_h[3] = None
         self._tx_flag_event_h = None
         self._rx_fifo.clear()
-        for _, _, h in self._rx_pending:
-            h[3] = None
+        if self._rx_entry is not None:
+            self.sched.cancel(self._rx_entry)
+            self._rx_entry = None
         self._rx_pending.clear()
         self._rx_busy_until = 0
         self._oerr = False
@@ -346,34 +351,48 @@ class UART:
 
     # -- receive ----------------------------------------------------------------------------
     def _on_frame(self, start, byte, baud):
+        self._on_frames((start,), (byte,), baud)
+
+    def _on_frames(self, starts, data, baud):
         if not self.enabled:
             return
-        frame = (start, byte, baud, start + FRAME_BITS * self.fcy_hz / baud)   # a Frame's fields + end
         if self._values[self._brg] != self._brg_value:
             self._brg_changed()
-        if start < self._rx_busy_until:
-            start = self._rx_busy_until  # still sampling the previous frame: the line is seen low later
+        seq = self.sched.reserve(len(data))
+        length = FRAME_BITS * self.fcy_hz / baud
+        pend = self._rx_pending
         recent = self._recent
-        if recent:
-            # samples still to take begin at the first pending frame's sampling start (or at this
-            # one's): a frame that ends by then can no longer be read
-            pend = self._rx_pending
-            first = pend[0][0] if pend else start
-            while recent and recent[0][3] <= first:
-                recent.popleft()
-        recent.append(frame)
-        self._rx_busy_until = done = start + self._rx_done_offset
-        h = self.sched.push(done, self._rx_done_cb)
-        self._rx_pending.append((start, frame, h))
+        offset = self._rx_done_offset
+        busy = self._rx_busy_until
+        for start, byte in zip(starts, data):
+            frame = (start, byte, baud, start + length)   # a Frame's fields + end
+            if start < busy:
+                start = busy     # still sampling the previous frame: the line is seen low later
+            if recent:
+                # samples still to take begin at the first pending frame's sampling start (or at
+                # this one's): a frame that ends by then can no longer be read
+                first = pend[0][0] if pend else start
+                while recent and recent[0][3] <= first:
+                    recent.popleft()
+            recent.append(frame)
+            busy = done = start + offset
+            pend.append((start, frame, done, seq))
+            seq += 1
+        self._rx_busy_until = busy
+        if self._rx_entry is None:
+            first = pend[0]
+            self._rx_entry = self.sched.push_reserved(first[2], first[3], self._rx_done_cb)
 
     def _on_retract(self, from_cycle):
-        keep = deque()
-        for item in self._rx_pending:
-            if item[1][0] >= from_cycle:          # the frame's start cycle
-                item[2][3] = None
-            else:
-                keep.append(item)
-        self._rx_pending = keep
+        pend = self._rx_pending
+        keep = deque(item for item in pend if item[1][0] < from_cycle)   # the frame's start cycle
+        if len(keep) != len(pend):
+            if self._rx_entry is not None and (not keep or keep[0] is not pend[0]):
+                self.sched.cancel(self._rx_entry)
+                self._rx_entry = None
+            self._rx_pending = keep
+            if keep and self._rx_entry is None:
+                self._rx_entry = self.sched.push_reserved(keep[0][2], keep[0][3], self._rx_done_cb)
         recent = self._recent                     # withdrawn frames are not on the line
         while recent and recent[-1][0] >= from_cycle:
             recent.pop()
@@ -381,7 +400,7 @@ class UART:
         # sample, or (none pending) no longer than now; a withdrawn frame's horizon would delay
         # the replacement's sampling
         if keep:
-            self._rx_busy_until = keep[-1][2][0]
+            self._rx_busy_until = keep[-1][2]
         elif self._rx_busy_until > self.sched.now:
             self._rx_busy_until = self.sched.now
 
@@ -415,7 +434,13 @@ class UART:
         return byte, bits[9] == 0
 
     def _rx_done(self):
-        start, frame, _ = self._rx_pending.popleft()
+        pend = self._rx_pending
+        start, frame, _, _ = pend.popleft()
+        if pend:
+            nxt = pend[0]
+            self._rx_entry = self.sched.push_reserved(nxt[2], nxt[3], self._rx_done_cb)
+        else:
+            self._rx_entry = None
         if not self.enabled or self._oerr:
             return  # reception is stopped while OERR is set
         if self._values[self._brg] != self._brg_value:

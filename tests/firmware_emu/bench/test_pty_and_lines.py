@@ -110,10 +110,13 @@ def test_a_retracted_frame_never_reaches_the_far_end():
     assert rx.retracted == 2
 
 
-def test_a_frame_at_another_baud_is_counted():
+def test_a_frame_at_another_baud_is_counted_when_it_completes():
     w = Wire("w", FCY)
     rx = LineReceiver(w, 115200)
     w.send(0, 0x55, 57600)
+    w.send(2000, 0x56, 115200)
+    assert rx.baud_mismatches == 0            # nothing has reached this end yet
+    assert rx.take(10_000) == b"\x55\x56"
     assert rx.baud_mismatches == 1
 
 
