@@ -6,6 +6,8 @@
     airship-emu serve --scenario NAME|FILE [--speed X] [--duration S] [--out DIR] [--tap ...]
                     [--vcd FILE] [--plant inprocess|pty] [--gps PORT|FILE] [--set ...]
     airship-emu scenarios
+    airship-emu sweep SPEC.toml|--builtin NAME [--out DIR] [--workers N | --scheduler ADDRESS]
+                    [--resume] [--quiet]                       (docs/sweeps.md)
 
 A bad scenario or argument prints `error: <field>: <problem>` on stderr and exits 2. Ctrl-C
 during a run stops it and still writes its outputs (exit 0); before the run has begun (while it
@@ -59,6 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     _common(serve)
     serve.add_argument("--out", help="write summary.json here when stopped")
     sub.add_parser("scenarios", help="list the built-in scenarios")
+    from .sweep.command import add_sweep_parser
+    add_sweep_parser(sub)
     return ap
 
 
@@ -88,6 +92,9 @@ def _main(argv) -> int:
             print(f"{name:28s} {s.duration_s:7.0f} s  {s.description}")
         return 0
     try:
+        if args.command == "sweep":
+            from .sweep.command import sweep_command
+            return sweep_command(args)
         try:
             taps = parse_tap_args(args.tap)
         except ValueError as e:

@@ -25,6 +25,7 @@ import math
 from groundstation.cli.commands import apply_core_command
 from groundstation.clock import VirtualClock
 from groundstation.config import ConfigError, GroundStationConfig
+from groundstation.control.mixing import PERMILLE_FULL_SCALE
 from groundstation.control.references import HeadingSource
 from groundstation.core import GroundStation
 from plant.config import ScenarioError
@@ -138,6 +139,16 @@ class GroundStationPeer:
             x, y = refs.position_reference_m
             pref = self._to_ned(x, y)
         return href, pref
+
+    def saturation(self) -> tuple[bool, bool, bool]:
+        """As of the latest controller sample: (u1 at its yaw-moment limit, u2 at its thrust
+        limit, a motor commanded at +-100 %); for the sweep's saturation seconds."""
+        s = self.core.loop.last_sample
+        if s is None:
+            return False, False, False
+        c = s.command
+        full = max(abs(c.motor1_permille), abs(c.motor2_permille)) >= PERMILLE_FULL_SCALE
+        return s.u1_limited, s.u2_limited, full
 
     def reference_epochs(self) -> dict:
         return dict(self._epochs)
