@@ -74,8 +74,10 @@ def prepare_out_dir(out_dir, resume: bool) -> Journal:
 
 
 def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: bool = True,
-              progress: bool = False, fly=fly_flight, on_row=None, log=None) -> SweepResult:
+              progress: bool = False, plots: bool = True, fly=fly_flight, on_row=None,
+              log=None) -> SweepResult:
     """Fly what is missing of `spec` into `out_dir` on `engine` (closed by the caller).
+    `plots=False` skips plots/ (the tests' sweeps).
 
     `fly` (the flight function, importable by the workers) and `on_row(row)` (called in the
     runner as each row is kept) are for tests and benchmarks; `log(line)` gets the start and end
@@ -150,7 +152,7 @@ def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: 
             if spec.least is not None:
                 from .least import write_least
                 result.files.append(write_least(out, spec, table))
-            if result.complete:
+            if result.complete and plots:
                 from .plots import write_plots
                 result.files += [f"plots/{p}" for p in write_plots(out / "plots", spec, table)]
         finally:
