@@ -5,7 +5,7 @@
     engine.submit(fn, *args)        -> a future
     engine.wait(futures, timeout_s) -> the futures done (first completed, or none by the timeout)
     engine.outcome(future)          -> fn's return value, or raises WorkerLost
-    engine.close(cancel=...)        stop; cancel=True drops what is in flight
+    engine.close(cancel=...)        stop; cancel=True drops what is in flight (again: nothing)
 
 Local (`--workers N`, default every core): a ProcessPoolExecutor of N spawned processes, each
 ignoring SIGINT (Ctrl-C is the runner's: it keeps the finished rows and ends the pool). The
@@ -149,6 +149,7 @@ class DaskEngine:
                 raise EngineError(f"--scheduler {address}: cannot connect ({' '.join(str(e).split())})") from None
         self.address = self.client.scheduler.address
         self._threads = (0, -1.0)           # (threads, when asked): the scheduler is asked once a second
+        self._closed = False
 
     @classmethod
     def local(cls, n_workers: int) -> "DaskEngine":
@@ -199,9 +200,12 @@ class DaskEngine:
             raise EngineError(f"Dask: {one_line(e)} (did the scheduler restart, or go away?)") from None
 
     def close(self, cancel: bool = False) -> None:
+        if self._closed:
+            return
+        self._closed = True
         try:
             if cancel:
-                self.client.cancel([f for f in self.client.futures.values()], force=True)
+                self.client.cancel(list(self.client.futures.values()), force=True)
         finally:
             self.client.close()
             if self._cluster is not None:

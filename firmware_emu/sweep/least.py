@@ -9,12 +9,11 @@ An error row counts as not held (nothing is known of that flight).
 """
 from __future__ import annotations
 
-import csv
-import io
 import math
+import pathlib
 
 from .plots import levels_of, safe_name
-from .results import _csv_value, _replace
+from .results import write_table_csv
 from .spec import SweepSpec
 
 __all__ = ["least_table", "least_columns", "write_least_csv", "write_least", "plot_least", "AT_LEAST"]
@@ -56,13 +55,7 @@ def least_table(spec: SweepSpec, rows: list[dict]) -> list[dict]:
 
 
 def write_least_csv(path, spec: SweepSpec, table: list[dict]) -> str:
-    cols = least_columns(spec)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(cols)
-    for r in table:
-        w.writerow([_csv_value(r[c]) for c in cols])
-    _replace(path, buf.getvalue().encode("utf-8"))
+    write_table_csv(path, least_columns(spec), table)
     return path.name
 
 
@@ -104,6 +97,5 @@ def plot_least(plt, path, spec: SweepSpec, table: list[dict]) -> None:
 
 def write_least(out_dir, spec: SweepSpec, rows: list[dict]) -> str:
     """DIR/least_AXIS.csv; returns its name."""
-    import pathlib
     return write_least_csv(pathlib.Path(out_dir) / f"least_{safe_name(spec.least)}.csv", spec,
                            least_table(spec, rows))

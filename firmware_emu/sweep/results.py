@@ -22,7 +22,7 @@ import pathlib
 from .metrics import INTEGER_METRICS, NUMERIC_METRICS, held
 from .spec import SweepSpec
 
-__all__ = ["columns", "table_rows", "write_csv", "write_parquet", "write_results", "WALL_COLUMNS",
+__all__ = ["columns", "table_rows", "write_csv", "write_table_csv", "write_parquet", "write_results", "WALL_COLUMNS",
            "CSV_FILE", "PARQUET_FILE", "read_csv"]
 
 WALL_COLUMNS = ("wall_s", "realtime_factor")
@@ -65,7 +65,12 @@ def _csv_value(v) -> str:
 
 
 def write_csv(path, spec: SweepSpec, rows: list[dict]) -> None:
-    cols = columns(spec)
+    write_table_csv(path, columns(spec), rows)
+
+
+def write_table_csv(path, cols: list[str], rows: list[dict]) -> None:
+    """`rows` (column -> value) as CSV in the table's formats, written whole (a temporary file
+    renamed)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(cols)

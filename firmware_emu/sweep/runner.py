@@ -76,7 +76,8 @@ def prepare_out_dir(out_dir, resume: bool) -> Journal:
 def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: bool = True,
               progress: bool = False, plots: bool = True, fly=fly_flight, on_row=None,
               log=None) -> SweepResult:
-    """Fly what is missing of `spec` into `out_dir` on `engine` (closed by the caller).
+    """Fly what is missing of `spec` into `out_dir` on `engine`. The caller closes the engine;
+    the runner closes it first (cancelling what is in flight) only when it stops early.
     `plots=False` skips plots/ (the tests' sweeps).
 
     `fly` (the flight function, importable by the workers) and `on_row(row)` (called in the
@@ -141,10 +142,11 @@ def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: 
         try:
             if bar is not None:
                 bar.close()
-            try:
-                engine.close(cancel=bool(in_flight) or result.interrupted or result.failure is not None)
-            except Exception as e:      # noqa: BLE001 - a failing shutdown must not lose the rows
-                log(f"sweep: closing the engine: {one_line(e)}")
+            if in_flight or result.interrupted or result.failure is not None:
+                try:                    # the flights still running: ended, flown again on --resume
+                    engine.close(cancel=True)
+                except Exception as e:  # noqa: BLE001 - a failing shutdown must not lose the rows
+                    log(f"sweep: closing the engine: {one_line(e)}")
             journal.close()
             table = table_rows(spec, flights, rows)
             result.errors = sum(r["status"] == "error" for r in table)
