@@ -42,7 +42,7 @@ POLL_S = 0.5            # how often the runner looks up from waiting (progress b
 @dataclass
 class SweepResult:
     out_dir: pathlib.Path
-    flights: int                    # in the spec
+    flights: int                    # in the spec (distinct ones)
     already: int                    # found in the journal (--resume)
     flown: int                      # finished in this run
     errors: int                     # error rows among all finished
@@ -87,17 +87,20 @@ def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: 
         log = (lambda line: None) if quiet else (lambda line: print(line, file=sys.stderr, flush=True))
     points = points_of(spec)
     flights = flights_of(spec, points)
+    # two sampled points can coincide (list axes only): the same flight, flown once
+    unique = list({f.key: f for f in flights}.values())
     check_against_scenario(spec, points[0].values)
     journal = prepare_out_dir(out_dir, resume)
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / SCENARIO_FILE).write_bytes(spec.scenario_bytes)
     (out / SPEC_FILE).write_text(spec.as_toml(SCENARIO_FILE), encoding="utf-8")
-    keys = {f.key for f in flights}
+    keys = {f.key for f in unique}
     rows = {k: r for k, r in journal.load().items() if k in keys} if resume else {}
-    todo = collections.deque(f for f in flights if f.key not in rows)
-    result = SweepResult(out, len(flights), len(rows), 0, 0)
-    log(f"sweep: {len(points)} points x {len(spec.seeds)} seeds = {len(flights)} flights of "
+    todo = collections.deque(f for f in unique if f.key not in rows)
+    result = SweepResult(out, len(unique), len(rows), 0, 0)
+    errors = sum(r["status"] == "error" for r in rows.values())
+    log(f"sweep: {len(points)} points x {len(spec.seeds)} seeds = {len(unique)} flights of "
         f"{spec.duration_s:g} s" + (f" ({len(rows)} in {out} already)" if rows else "")
         + f", on {engine.describe()}")
     bar = _progress_bar(len(todo), progress and not quiet)
@@ -127,10 +130,10 @@ def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: 
                 result.flown += 1
                 if fly_outcome is not None:
                     result.timings.append((submitted, time.perf_counter(), outcome["wall_s"]))
+                errors += row["status"] == "error"
                 if bar is not None:
                     bar.update(1)
-                    bar.set_postfix_str(f"{sum(r['status'] == 'error' for r in rows.values())} errors",
-                                        refresh=False)
+                    bar.set_postfix_str(f"{errors} errors", refresh=False)
                 if on_row is not None:
                     on_row(row)
     except KeyboardInterrupt:
