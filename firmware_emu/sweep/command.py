@@ -19,10 +19,10 @@ def add_sweep_parser(sub) -> None:
     p.add_argument("spec", nargs="?", metavar="SPEC.toml", help="the sweep's spec file")
     p.add_argument("--builtin", metavar="NAME", help="a built-in spec instead of a file "
                    f"({', '.join(builtin_specs())})")
-    p.add_argument("--out", default="out/sweep", help="results.csv, results.parquet, spec.toml, "
+    p.add_argument("--out", default="out/sweep", metavar="DIR", help="results.csv, results.parquet, spec.toml, "
                    "plots/ and the journal rows.jsonl (default out/sweep)")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, help="local worker processes (default: every core)")
+    where.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: every core)")
     where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                        help="a running Dask scheduler; its workers fly the points")
     p.add_argument("--resume", action="store_true", help="fly only the flights DIR has no row for")

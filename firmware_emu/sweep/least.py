@@ -59,38 +59,56 @@ def write_least_csv(path, spec: SweepSpec, table: list[dict]) -> str:
     return path.name
 
 
-def plot_least(plt, path, spec: SweepSpec, table: list[dict]) -> None:
-    """The least value against the first other axis, one line per combination of the rest;
-    a cross at the top where nothing flown holds."""
+YAW_SATURATED_SHARE = 0.1      # a flight whose yaw moment was at its limit this share of its time
+
+
+def plot_least(plt, path, spec: SweepSpec, rows: list[dict]) -> None:
+    """One panel per combination of the axes after the first other one: every flight's verdict
+    on (first other axis, AXIS), filled green where every seed held, red where not, a triangle
+    where the yaw moment was at its limit for >= 10 % of the flight (in any seed), and the least
+    value that holds as a line (a cross at the top where nothing flown holds)."""
+    import numpy as np
     target = spec.least
     others = [a.key for a in spec.axes if a.key != target]
-    top = spec.axis(target).high if spec.axis(target).is_range else max(spec.axis(target).values)
-    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
     if not others:
-        ax.axhline(math.nan if table[0]["least"] is None else table[0]["least"])
-    else:
-        x_key, rest = others[0], others[1:]
-        numeric = spec.axis(x_key).kind == "number"
-        xs, xl, xi = levels_of([r[x_key] for r in table], numeric)
-        lines: dict = {}
-        for r in table:
-            lines.setdefault(tuple(r[k] for k in rest), []).append(r)
-        for combo, members in lines.items():
-            members.sort(key=lambda r: xs[xi(r[x_key])])
-            label = ", ".join(f"{k} = {v}" for k, v in zip(rest, combo)) or target
-            x = [xs[xi(r[x_key])] for r in members]
-            y = [math.nan if r["least"] is None else r["least"] for r in members]
-            (line,) = ax.plot(x, y, "o-", label=label)
-            none = [u for u, r in zip(x, members) if r["least"] is None]
-            if none:
-                ax.plot(none, [top * 1.05] * len(none), "x", color=line.get_color(), markersize=9)
+        others = [target]
+    x_key, rest = others[0], others[1:]
+    combos = list(dict.fromkeys(tuple(r[k] for k in rest) for r in rows))
+    ncol = min(len(combos), 2)
+    nrow = -(-len(combos) // ncol)
+    fig, axs = plt.subplots(nrow, ncol, figsize=(6.5 * ncol, 4.2 * nrow), squeeze=False,
+                            constrained_layout=True, sharey=True)
+    table = least_table(spec, rows)
+    ts, tl, ti = levels_of([r[target] for r in rows], True)
+    xs, xl, xi = levels_of([r[x_key] for r in rows], spec.axis(x_key).kind == "number")
+    top = ts[-1] + (ts[-1] - ts[0]) * 0.08 if len(ts) > 1 else ts[0] + 1
+    for ax, combo in zip(axs.flat, combos):
+        cells: dict = {}
+        for r in rows:
+            if tuple(r[k] for k in rest) == combo:
+                cells.setdefault((r[x_key], r[target]), []).append(r)
+        for (x, t), members in cells.items():
+            held = all(m["status"] == "ok" and m["held"] for m in members)
+            yaw = any(m["status"] == "ok" and m["yaw_saturated_s"] >= YAW_SATURATED_SHARE * m["simulated_s"]
+                      for m in members)
+            ax.plot(xs[xi(x)], ts[ti(t)], "^" if yaw else "o", markersize=9,
+                    color="tab:green" if held else "tab:red", alpha=0.8)
+        line = sorted((xs[xi(r[x_key])], r["least"]) for r in table if tuple(r[k] for k in rest) == combo)
+        ax.plot([u for u, _ in line], [np.nan if v is None else ts[ti(v)] for _, v in line], "k-", lw=1.5)
+        none = [u for u, v in line if v is None]
+        ax.plot(none, [top] * len(none), "kx", markersize=9)
         ax.set_xticks(xs, xl)
+        ax.set_yticks(ts, tl)
         ax.set_xlabel(x_key)
-        ax.legend(fontsize=8)
-    ax.axhline(top, color="grey", lw=0.8, ls=":")
-    ax.set_ylabel(f"least {target} that holds")
-    ax.set_title(f"{spec.scenario_name}: least {target} held in every seed at it and above "
-                 f"(x at the top: none flown holds)", fontsize=9)
+        ax.set_ylabel(target)
+        ax.set_title(", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+                               for k, v in zip(rest, combo)) or spec.scenario_name, fontsize=9)
+        ax.set_ylim(ts[0] - (top - ts[0]) * 0.06, top + (top - ts[0]) * 0.06)
+    for ax in list(axs.flat)[len(combos):]:
+        ax.set_visible(False)
+    fig.suptitle(f"{spec.scenario_name}: green held (every seed), red not; triangle: yaw moment at "
+                 f"its limit >= {YAW_SATURATED_SHARE:.0%} of the flight; line: the least {target} "
+                 "held there and above (x: none)", fontsize=9)
     fig.savefig(path, dpi=90)
     plt.close(fig)
 

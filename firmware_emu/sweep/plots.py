@@ -2,10 +2,13 @@
 
 - `envelope_A__B.png` for each pair of axes (A, B): the fraction of flights held in each cell
   of A x B (over every seed and every other axis's values), and the worst position error
-  there, with the held boundary (where the held fraction crosses 1/2) drawn on both;
+  there, with the held boundary (the cell edges between cells held in at least half their
+  flights and the others) drawn on both;
 - `metrics_vs_A.png` for each axis A: every metric (and held) of every ok flight against A,
   with the mean at each value;
-- with `[report] least = AXIS`: `least_AXIS.png` (least.py; DIR/least_AXIS.csv holds its numbers).
+- with `[report] least = AXIS`: `least_AXIS.png`, a panel per combination of the axes after
+  the first other one: each flight's verdict on (that axis, AXIS) and the least value that
+  holds (least.py; DIR/least_AXIS.csv holds its numbers).
 
 A numeric axis with more than MAX_LEVELS distinct values (a sampled one) is cut into BINS
 equal bins; other axes keep their values as they are (strings and booleans in order of
@@ -59,6 +62,20 @@ def _axis_levels(spec: SweepSpec, rows: list[dict], key: str):
     return levels_of([r[key] for r in rows], axis.kind == "number")
 
 
+def _boundary(ax, x_edges, y_edges, frac) -> None:
+    """The held boundary: the cell edges between cells held in at least half their flights and
+    cells held in fewer (or not flown)."""
+    import numpy as np
+    held = np.nan_to_num(frac, nan=0.0) >= 0.5
+    ny, nx = held.shape
+    for i in range(ny):
+        for j in range(nx):
+            if j + 1 < nx and held[i, j] != held[i, j + 1]:
+                ax.plot([x_edges[j + 1]] * 2, [y_edges[i], y_edges[i + 1]], "k-", lw=2.5)
+            if i + 1 < ny and held[i, j] != held[i + 1, j]:
+                ax.plot([x_edges[j], x_edges[j + 1]], [y_edges[i + 1]] * 2, "k-", lw=2.5)
+
+
 def _envelope(plt, spec, rows, a, b, path):
     import numpy as np
     xs, xl, xi = _axis_levels(spec, rows, a)
@@ -85,13 +102,12 @@ def _envelope(plt, spec, rows, a, b, path):
         mesh = ax.pcolormesh(_edges(xs), _edges(ys), np.ma.masked_invalid(z), cmap=cmap,
                              vmin=vmin, vmax=vmax, shading="flat")
         fig.colorbar(mesh, ax=ax, label=label)
-        if len(xs) > 1 and len(ys) > 1 and np.isfinite(frac).any() and np.nanmin(frac) < 0.5 <= np.nanmax(frac):
-            ax.contour(xs, ys, np.nan_to_num(frac, nan=0.0), levels=[0.5], colors="k", linewidths=2)
+        _boundary(ax, _edges(xs), _edges(ys), frac)
         ax.set_xticks(xs, xl, rotation=45 if len(xs) > 6 else 0)
         ax.set_yticks(ys, yl)
         ax.set_xlabel(a)
         ax.set_ylabel(b)
-        ax.set_title(label + " (black: held boundary, 1/2 held)", fontsize=10)
+        ax.set_title(label + " (black: the held boundary, >= 1/2 held inside)", fontsize=10)
     fig.suptitle(f"{spec.scenario_name}: over every seed and the other axes", fontsize=10)
     fig.savefig(path, dpi=90)
     plt.close(fig)
@@ -147,8 +163,8 @@ def write_plots(plots_dir, spec: SweepSpec, rows: list[dict]) -> list[str]:
         _metrics_vs(plt, spec, rows, a, d / name)
         names.append(name)
     if spec.least is not None:
-        from .least import least_table, plot_least
+        from .least import plot_least
         name = f"least_{safe_name(spec.least)}.png"
-        plot_least(plt, d / name, spec, least_table(spec, rows))
+        plot_least(plt, d / name, spec, rows)
         names.append(name)
     return names

@@ -148,6 +148,7 @@ class SweepSpec:
     criteria: dict = field(default_factory=lambda: dict(DEFAULT_CRITERIA))
     least: str | None = None        # [report] least
     path: pathlib.Path | None = None
+    scenario_name: str = ""         # the scenario's `name` (its file's stem if it has none)
 
     @property
     def scenario_sha256(self) -> str:
@@ -156,10 +157,6 @@ class SweepSpec:
     @property
     def scenario_text(self) -> str:
         return self.scenario_bytes.decode("utf-8")
-
-    @property
-    def scenario_name(self) -> str:
-        return self.scenario_path.stem
 
     def axis(self, key: str) -> Axis:
         return next(a for a in self.axes if a.key == key)
@@ -401,7 +398,7 @@ def parse_spec(data: dict, *, base_dir: pathlib.Path | None = None,
     return SweepSpec(scenario=data["scenario"], scenario_path=scenario_path,
                      scenario_bytes=scenario_path.read_bytes(), duration_s=duration,
                      seeds=tuple(seeds), axes=tuple(axes.values()), links=links, sample=sample,
-                     criteria=criteria, least=least, path=path)
+                     criteria=criteria, least=least, path=path, scenario_name=base.name)
 
 
 # -- against the scenario --------------------------------------------------------------------------
