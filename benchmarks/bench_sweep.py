@@ -17,10 +17,11 @@ wall figures are noisy; re-run it for today's numbers):
 - in the sweep, the workers' time not spent flying (workers x the span from the first flight
   submitted to the last row kept, minus the flights' own wall time in the workers), per flight:
   what the engine and the runner cost each flight, the tail of the sweep included.
-The estimate scales a flight's cost in a Dask worker per virtual second to the envelope's
+The estimate scales a flight's CPU seconds in a Dask worker per virtual second to the envelope's
 flight length and adds the idle time per flight measured on the LocalCluster; it assumes 64
-workers each as fast as one core here (the scheduler's load is well under one task a second,
-far from its limits).
+workers each with a core as fast as one here (the scheduler's load is well under one task a
+second, far from its limits). CPU seconds do not depend on what else the machine runs; the
+wall figures (flights/min, efficiency) do: run it on an idle machine for those.
 """
 from __future__ import annotations
 
@@ -91,8 +92,9 @@ def measure(name: str, engine, workers: int, spec, out: pathlib.Path) -> dict:
     result = run_sweep(spec, out, engine, plots=False)
     wall = time.perf_counter() - t0
     assert result.complete and result.errors == 0, (name, result)
-    flight_s = [w for _, _, w in result.timings]
-    span = max(d for _, d, _ in result.timings) - min(s for s, _, _ in result.timings)
+    flight_s = [w for _, _, w, _ in result.timings]
+    cpu_s = [c for _, _, _, c in result.timings]
+    span = max(d for _, d, _, _ in result.timings) - min(s for s, _, _, _ in result.timings)
     # the workers' time not spent flying, per flight: dispatch, collection, the runner's own
     # work between flights, and the tail (the last flights running while a worker waits)
     idle_per_flight = (workers * span - sum(flight_s)) / len(flight_s)
@@ -100,7 +102,7 @@ def measure(name: str, engine, workers: int, spec, out: pathlib.Path) -> dict:
             "wall_s": wall, "flights": result.flown, "per_min": result.flown / span * 60,
             "rest_s": wall - span,
             "overhead_ms": idle_per_flight * 1e3,
-            "flight_s": statistics.mean(flight_s)}
+            "flight_s": statistics.mean(flight_s), "cpu_s": statistics.mean(cpu_s)}
 
 
 def main(argv=None) -> int:
@@ -123,14 +125,16 @@ def main(argv=None) -> int:
         spec = load_spec(spec_file(tmp, args.flights, args.virtual_s))
         # the reference: the flight's own cost, in this process
         n_ref = max(2, args.flights // 2)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         from firmware_emu.sweep.points import flights_of
         for f in flights_of(spec)[:n_ref]:
             out = fly(spec.scenario_text, spec.scenario_name, f.point.values, spec.duration_s, f.seed)
             assert out["status"] == "ok", out
         per_flight = (time.perf_counter() - t0) / n_ref
-        print(f"  in this process, serially: {per_flight:.2f} s a flight "
-              f"({args.virtual_s / per_flight:.1f}x real time; {60 / per_flight:.1f} flights/min)")
+        ref_cpu = (time.process_time() - c0) / n_ref
+        print(f"  in this process, serially: {per_flight:.2f} s a flight, {ref_cpu:.2f} CPU s "
+              f"({args.virtual_s / per_flight:.1f}x real time on the wall, "
+              f"{args.virtual_s / ref_cpu:.1f}x per CPU second; {60 / per_flight:.1f} flights/min)")
         runs = []
         for workers in (1, 2):
             engine = LocalEngine(workers)
@@ -148,30 +152,37 @@ def main(argv=None) -> int:
                 engine.close()
     one = runs[0]["per_min"]
     print(f"  {'engine':48s} {'flights/min':>11s} {'efficiency':>10s} {'start':>7s} {'checks':>7s} "
-          f"{'empty task':>10s} {'idle/flight':>12s} {'flight in worker':>16s}")
+          f"{'empty task':>10s} {'idle/flight':>12s} {'flight in worker':>16s} {'CPU s':>6s} {'CPU ratio':>9s}")
     for r in runs:
         eff = r["per_min"] / (r["workers"] * one)
         print(f"  {r['name']:48s} {r['per_min']:11.1f} {eff:10.0%} {r['warm_s']:6.2f}s "
               f"{r['rest_s']:6.2f}s {r['round_trip_ms']:8.2f}ms {r['overhead_ms']:10.1f}ms "
-              f"{r['flight_s']:15.2f}s")
+              f"{r['flight_s']:15.2f}s {r['cpu_s']:6.2f} {r['cpu_s'] / ref_cpu:9.2f}")
     print("  flights/min: from the first flight submitted to the last row kept; efficiency: that "
           "rate over workers x the 1-worker rate;\n  start: the workers started and the rig "
           "imported (once a sweep); checks: the spec's checks and the table's writing (once a "
           "sweep);\n  empty task: median round trip of a no-op; idle/flight: the workers' time not "
-          "spent flying, per flight (workers x span - the flights' own time)")
-    # the estimate: each of 64 workers flies 10 000 / 64 flights, each costing what a flight
-    # cost in a Dask worker here (per virtual second, scaled to the envelope's flights) plus the
-    # idle time per flight measured on the Dask LocalCluster (which includes this short sweep's
-    # tail: an overestimate for 156 flights a worker)
+          "spent flying, per flight (workers x span - the flights' own time);\n  CPU s: a flight's "
+          "CPU seconds in its worker, and its ratio to the same flight's in this process (1.00: "
+          "the engine makes a flight no dearer; wall figures need an idle machine, CPU ones do not)")
+    load = os.getloadavg()[0]
+    if load > 1.5:
+        print(f"  NOTE: load average {load:.1f} on {os.cpu_count()} cores: the workers shared the cores "
+              "with other work, so flights/min and the efficiency understate what 2 free cores give; "
+              "the CPU columns and the estimate below do not depend on it")
+    # the estimate: each of 64 workers (a core each) flies 10 000 / 64 flights, each costing
+    # the CPU seconds a flight cost in a Dask worker here (per virtual second, scaled to the
+    # envelope's flights) plus the idle time per flight measured on the Dask LocalCluster
+    # (which includes this short sweep's tail: an overestimate for 156 flights a worker)
     dask = runs[-1]
     n, w, d = 10_000, 64, args.estimate_virtual_s
-    flight_s = dask["flight_s"] / args.virtual_s * d
+    flight_s = dask["cpu_s"] / args.virtual_s * d
     idle_s = max(dask["overhead_ms"], 0.0) / 1e3
     hours = (n / w) * (flight_s + idle_s) / 3600
-    print(f"  estimate: 10 000 flights of {d:g} s on {w} workers ({dask['name']}'s figures): "
-          f"{flight_s:.0f} s a flight ({dask['flight_s'] / args.virtual_s * 1e3:.0f} ms per virtual "
-          f"second in a worker), {n / w:.0f} flights per worker, {idle_s:.2f} s idle each -> about "
-          f"{hours:.1f} h ({n * flight_s / 3600:.0f} core-hours); the scheduler sees "
+    print(f"  estimate: 10 000 flights of {d:g} s on {w} workers, a core each ({dask['name']}'s "
+          f"figures): {flight_s:.0f} CPU s a flight ({dask['cpu_s'] / args.virtual_s * 1e3:.0f} ms "
+          f"per virtual second in a worker), {n / w:.0f} flights per worker, {idle_s:.2f} s idle "
+          f"each -> about {hours:.1f} h ({n * flight_s / 3600:.0f} core-hours); the scheduler sees "
           f"{w / (flight_s + idle_s):.2f} tasks/s")
     return 0
 

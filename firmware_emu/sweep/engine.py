@@ -16,7 +16,7 @@ found: a second loss while flying alone is final (an error row), the others fly 
 
 Dask (`--scheduler tcp://HOST:PORT`): a distributed.Client on a scheduler the user started
 (`dask scheduler`; `dask worker ADDRESS --nthreads 1 --nworkers N` on each machine, with this
-package installed). Dask moves the flights of a lost worker to the others by itself; a flight
+package installed, and the profiler off: NO_PROFILER). Dask moves the flights of a lost worker to the others by itself; a flight
 whose workers died `distributed.scheduler.allowed-failures` times (3) is KilledWorker: final.
 The capacity is twice the cluster's threads, so no worker waits for the next flight.
 `DaskEngine.local(n)` makes a LocalCluster of n one-thread worker processes on 127.0.0.1 (the
@@ -133,6 +133,12 @@ class LocalEngine:
             pool.shutdown(wait=True)
 
 
+# A Dask worker samples its task thread's stack every 10 ms for the dashboard's profile; for a
+# flight, pure Python holding the GIL, that cost 15-25 % more CPU per flight here
+# (benchmarks/bench_sweep.py's CPU ratio); workers you start: DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False
+NO_PROFILER = {"distributed.worker.profile.enabled": False}
+
+
 class DaskEngine:
     name = "dask"
 
@@ -153,10 +159,13 @@ class DaskEngine:
 
     @classmethod
     def local(cls, n_workers: int) -> "DaskEngine":
-        """A LocalCluster of `n_workers` processes of one thread each, on 127.0.0.1 only."""
+        """A LocalCluster of `n_workers` processes of one thread each, on 127.0.0.1 only, without
+        the workers' statistical profiler (NO_PROFILER)."""
+        import dask
         from distributed import Client, LocalCluster
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None)
+        with dask.config.set(NO_PROFILER):
+            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address=None)
         return cls(client=Client(cluster), cluster=cluster)
 
     def threads(self) -> int:

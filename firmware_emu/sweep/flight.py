@@ -9,7 +9,7 @@ written as its TOML literal). The bench is the one `airship-emu run` builds (the
 station's core as the peer when the scenario has `[groundstation]`), with no outputs written.
 
 The outcome: {"status": "ok" | "error", "error": one line or "", "metrics": {...} | None,
-"wall_s", "realtime_factor"}. Any exception of the flight (a scenario the loaders refuse in
+"wall_s", "cpu_s" (this process's CPU seconds), "realtime_factor"}. Any exception of the flight (a scenario the loaders refuse in
 this combination of values, a crash mid-run) is an "error" outcome with its one-line message:
 a failing point is a row, never the end of a sweep. KeyboardInterrupt and SystemExit pass.
 """
@@ -74,6 +74,7 @@ class SaturationRecord:
 def fly(scenario_toml: str, scenario_name: str, overrides: dict, duration_s: float, seed: int) -> dict:
     from .metrics import metrics_from_summary
     t0 = time.perf_counter()
+    c0 = time.process_time()
     bench = None
     outcome = None
     try:
@@ -96,5 +97,6 @@ def fly(scenario_toml: str, scenario_name: str, overrides: dict, duration_s: flo
                     outcome = {"status": "error", "error": one_line(e), "metrics": None}
     wall_s = time.perf_counter() - t0
     outcome["wall_s"] = wall_s
+    outcome["cpu_s"] = time.process_time() - c0      # (the journal's, for benchmarks: not a column)
     outcome["realtime_factor"] = duration_s / wall_s if outcome["status"] == "ok" and wall_s > 0 else None
     return outcome

@@ -49,7 +49,7 @@ class SweepResult:
     interrupted: bool = False
     failure: str | None = None      # the engine gave up (EngineError)
     files: list = field(default_factory=list)
-    timings: list = field(default_factory=list)   # (submitted, collected, wall_s) per flight flown
+    timings: list = field(default_factory=list)   # (submitted, collected, wall_s, cpu_s) per flight flown
 
     @property
     def missing(self) -> int:
@@ -121,7 +121,7 @@ def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: 
                         todo.appendleft(f)          # flown again, first
                         continue
                     outcome = {"status": "error", "error": str(e), "metrics": None,
-                               "wall_s": None, "realtime_factor": None}
+                               "wall_s": None, "cpu_s": None, "realtime_factor": None}
                     fly_outcome = None
                 row = {"key": f.key, "point": f.point.index, "seed": f.seed, "values": f.point.values,
                        **outcome}
@@ -129,7 +129,8 @@ def run_sweep(spec: SweepSpec, out_dir, engine, *, resume: bool = False, quiet: 
                 rows[f.key] = row
                 result.flown += 1
                 if fly_outcome is not None:
-                    result.timings.append((submitted, time.perf_counter(), outcome["wall_s"]))
+                    result.timings.append((submitted, time.perf_counter(), outcome["wall_s"],
+                                           outcome.get("cpu_s")))
                 errors += row["status"] == "error"
                 if bar is not None:
                     bar.update(1)
