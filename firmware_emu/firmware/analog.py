@@ -17,6 +17,7 @@ the 20 ms it reports, and T2 never competes with T1 for the same cycle.
 """
 from .. import board
 from . import costs as C
+from .isr import isr
 
 N_CHANNELS = len(board.ADC_CHANNELS)
 SCANS_PER_TICK = 4
@@ -32,11 +33,8 @@ BUFFERS = tuple(f"ADCBUF{i:X}" for i in range(N_CHANNELS))
 class AnalogInputs:
     def __init__(self, fw):
         self.fw = fw
-        self.sfr = fw.mcu.sfr
-        self.irq = fw.mcu.irq
-        self.cpu = fw.mcu.cpu
-        self.t2_src = fw.mcu.irq["T2"]
-        self.adc_src = fw.mcu.irq["ADC"]
+        self.hal = fw.hal
+        self.sfr = fw.hal.sfr
         self.init_ram()
 
     def init_ram(self):
@@ -57,21 +55,13 @@ class AnalogInputs:
         yield 6 * C.SFR_WRITE
 
     # -- ISRs ------------------------------------------------------------------------------------
+    @isr("T2", prologue=C.SMALL_ISR_PROLOGUE)
     def t2_isr(self):
-        self.irq.clear_flag(self.t2_src)   # IFS0bits.T2IF = 0
-        yield C.SMALL_ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("T2")
-        if extra:
-            yield extra
         self.sfr.write("ADCON1", ADCON1_SCAN)
         yield C.T2_START_SCAN + C.SMALL_ISR_EPILOGUE
 
+    @isr("ADC", prologue=C.ISR_PROLOGUE)
     def adc_isr(self):
-        self.irq.clear_flag(self.adc_src)  # IFS0bits.ADIF = 0
-        yield C.ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("ADC")
-        if extra:
-            yield extra
         sfr = self.sfr
         sfr.write("ADCON1", ADCON1_IDLE)   # ADON = 0: end of this scan
         yield C.SFR_WRITE
@@ -87,7 +77,7 @@ class AnalogInputs:
     def take_averages(self):
         """Generator run inside T1: take and clear the sums under DISI (the ADC ISR, level 6,
         must not add a scan half-way), then average them. Returns (averages, scans)."""
-        self.cpu.disi(C.T1_ADC_SNAPSHOT)   # DISI #24: masks levels 1..6 while the sums are copied
+        self.hal.disi(C.T1_ADC_SNAPSHOT)   # DISI #24: masks levels 1..6 while the sums are copied
         sums, n = self.sums, self.scans
         self.sums = [0] * N_CHANNELS
         self.scans = 0

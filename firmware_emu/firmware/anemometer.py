@@ -14,6 +14,7 @@ Two details the thesis's flow chart leaves open, decided here:
   28.8 kHz tick (256 cycles), a bias of -35 us.
 """
 from . import costs as C
+from .isr import isr
 
 PR3_1S = 28799             # (PR3 + 1) x 256 / Fcy = 1 s at Fcy = 7.3728 MHz
 IC1CON_RISING_TMR3 = 0x0003
@@ -22,10 +23,7 @@ IC1CON_RISING_TMR3 = 0x0003
 class Anemometer:
     def __init__(self, fw):
         self.fw = fw
-        self.sfr = fw.mcu.sfr
-        self.irq = fw.mcu.irq
-        self.ic1_src = fw.mcu.irq["IC1"]
-        self.t3_src = fw.mcu.irq["T3"]
+        self.sfr = fw.hal.sfr
         self.init_ram()
 
     def init_ram(self):
@@ -38,12 +36,8 @@ class Anemometer:
         self.sfr.write("IC1CON", IC1CON_RISING_TMR3)
         yield C.SFR_WRITE
 
+    @isr("IC1", prologue=C.SMALL_ISR_PROLOGUE)
     def ic1_isr(self):
-        self.irq.clear_flag(self.ic1_src)      # IFS0bits.IC1IF = 0
-        yield C.SMALL_ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("IC1")
-        if extra:
-            yield extra
         sfr = self.sfr
         captured = sfr.read("IC1BUF")
         sfr.write("TMR3", 0)                    # the thesis: clear the 1 s timer at each pulse
@@ -55,12 +49,8 @@ class Anemometer:
         self.have_reference = True
         yield C.IC1_CAPTURE + C.SMALL_ISR_EPILOGUE
 
+    @isr("T3", prologue=C.SMALL_ISR_PROLOGUE)
     def t3_isr(self):
-        self.irq.clear_flag(self.t3_src)       # IFS0bits.T3IF = 0
-        yield C.SMALL_ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("T3")
-        if extra:
-            yield extra
         self.period_ticks = 0                   # no pulse for 1 s: wind 0 (fig 4.2)
         self.have_reference = False
         self.timeouts += 1

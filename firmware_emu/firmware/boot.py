@@ -46,7 +46,8 @@ def uart_brg(fcy_hz: int, baud: int) -> int:
 def main_routine(fw):
     """The main loop as a generator function bound to `fw` (restarted at every reset)."""
     mcu = fw.mcu
-    s = mcu.sfr
+    hal = fw.hal
+    s = hal.sfr
 
     def main():
         fw.init_ram()                         # crt0: .bss cleared, .data copied
@@ -91,17 +92,15 @@ def main_routine(fw):
 
         # priorities (table 4.2), flags cleared, interrupts enabled
         for name, level in PRIORITIES.items():
-            src = mcu.irq[name]
-            prefix = "AD" if name == "ADC" else name
-            s.set_field(f"IPC{src.irq // 4}", f"{prefix}IP", level)
+            hal.set_priority(name, level)
         yield len(PRIORITIES) * C.SFR_WRITE
         for name in PRIORITIES:
             if name != "U1TX":                # U1TXIF stays: it means "TX buffer empty"
-                mcu.irq.clear_flag(mcu.irq[name])
+                hal.clear_flag(hal.source(name))
         yield 3
         for name in PRIORITIES:
             if name != "U1TX":                # U1TX is enabled by whoever queues a packet
-                mcu.irq.set_enable(mcu.irq[name], 1)
+                hal.set_enable(hal.source(name), 1)
         yield 3 * C.SFR_WRITE
 
         # start the timers, T1 last

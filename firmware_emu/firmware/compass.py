@@ -27,6 +27,7 @@ with a STOP, marks the compass not OK and the heading invalid (0xFFFF).
 """
 from .. import board
 from . import costs as C
+from .isr import isr
 
 I2CBRG_100KHZ = 66
 ADDR_W = board.COMPASS_I2C_ADDR7 << 1
@@ -57,10 +58,9 @@ ACKSTAT = 1 << 15
 class CompassDriver:
     def __init__(self, fw):
         self.fw = fw
-        self.mcu = fw.mcu
-        self.sfr = fw.mcu.sfr
-        self.irq = fw.mcu.irq
-        self.src = fw.mcu.irq["MI2C"]
+        self.hal = fw.hal
+        self.sfr = fw.hal.sfr
+        self.src = fw.hal.source("MI2C")
         self.period = fw.params.compass_period_ticks
         self.op_mode = fw.params.compass_op_mode
         self.reset_jobs = (command(CMD_WAKE), command(CMD_WRITE_RAM, RAM_OP_MODE, self.op_mode),
@@ -105,7 +105,7 @@ class CompassDriver:
             self._issue(kind, arg)
             yield C.I2C_STEP
             yield flag.flag_set                # while (!IFS0bits.MI2CIF);  the event is over
-            self.irq.clear_flag(flag)          # IFS0bits.MI2CIF = 0
+            self.hal.clear_flag(flag)          # IFS0bits.MI2CIF = 0
             if kind == WRITE and self.sfr.read("I2CSTAT") & ACKSTAT:
                 ok = False
         if not ok:
@@ -171,12 +171,8 @@ class CompassDriver:
         else:
             s.I2CCON.PEN = 1
 
+    @isr("MI2C", prologue=C.SMALL_ISR_PROLOGUE)
     def mi2c_isr(self):
-        self.irq.clear_flag(self.src)          # IFS0bits.MI2CIF = 0
-        yield C.SMALL_ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("MI2C")
-        if extra:
-            yield extra
         job = self.job
         if job is not None:
             kind, _ = job[self.step]

@@ -22,19 +22,17 @@ dropped and counted). The U1TX interrupt is not used. At the thesis's GPS load t
 UART2 (tests/firmware_emu/firmware/test_overruns.py).
 """
 from . import costs as C
-
+from .isr import isr
 
 
 class DownlinkRing:
     def __init__(self, fw):
         self.fw = fw
-        mcu = fw.mcu
-        self.sfr = mcu.sfr
-        self.irq = mcu.irq
-        self.src = mcu.irq["U1TX"]
+        hal = self.hal = fw.hal
+        self.src = hal.source("U1TX")
         # U1STAbits.UTXBF and U1TXREG: the access paths, bound once (~2000 bytes per virtual s)
-        self._utxbf = self.sfr.field_reader("U1STA", "UTXBF")
-        self._txreg = self.sfr.writer("U1TXREG")
+        self._utxbf = hal.field_reader("U1STA", "UTXBF")
+        self._txreg = hal.writer("U1TXREG")
         self.init_ram(fw.params.tx_ring_bytes)
 
     def init_ram(self, size):
@@ -76,9 +74,10 @@ class DownlinkRing:
             # (IFS0bits.U1TXIF = 0; = 1; IEC0bits.U1TXIE = 1). Safe whatever the FIFO holds,
             # since the ISR writes only while UTXBF = 0; the flag is re-armed first so that the
             # request's latency counts from now, not from the idle flag of the last packet.
-            self.irq.clear_flag(src)
-            self.irq.raise_flag(src)
-            self.irq.set_enable(src, 1)
+            hal = self.hal
+            hal.clear_flag(src)
+            hal.raise_flag(src)
+            hal.set_enable(src, 1)
         yield C.RING_COMMIT
         return True
 
@@ -87,7 +86,7 @@ class DownlinkRing:
         """Generator, in T1: write each byte to U1TXREG after waiting for room (UTXBF = 0)."""
         uart = self.fw.mcu.uart1
         room = uart.tx_not_full
-        write = self.sfr.write
+        write = self.hal.write
         for b in packet:
             yield room                            # while (U1STAbits.UTXBF);
             write("U1TXREG", b)
@@ -104,19 +103,15 @@ class DownlinkRing:
         return True
 
     # -- consumer: the U1TX ISR ------------------------------------------------------------------
+    @isr("U1TX", prologue=C.ISR_PROLOGUE)
     def u1tx_isr(self):
-        self.irq.clear_flag(self.src)             # IFS0bits.U1TXIF = 0
-        yield C.ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("U1TX")
-        if extra:
-            yield extra
         utxbf, txreg = self._utxbf, self._txreg
         buf = self.buf
         mask = self.mask
         while True:
             tail = self.tail
             if tail == self.head:
-                self.irq.set_enable(self.src, 0)  # IEC0bits.U1TXIE = 0: nothing left to send
+                self.hal.set_enable(self.src, 0)  # IEC0bits.U1TXIE = 0: nothing left to send
                 yield C.U1TX_EMPTY
                 break
             if utxbf():                           # U1STAbits.UTXBF: the FIFO is full, wait for

@@ -30,6 +30,8 @@ from .boot import main_routine
 from .compass import CompassDriver
 from .downlink import DownlinkRing
 from .gps import GpsForwarder
+from .hal import Hal
+from .isr import declared_isrs
 from .motors import Motors
 from .params import FirmwareParams
 from .telemetry import Telemetry
@@ -43,6 +45,7 @@ class GondolaFirmware:
         if not isinstance(params, FirmwareParams):
             raise TypeError(f"GondolaFirmware: params must be a FirmwareParams, got {params!r}")
         self.mcu = mcu
+        self.hal = Hal(mcu)
         self.params = params
         #: the "artificially slow ISR" option: routine name -> extra cycles per run
         self.extra_cycles = {params.slow_routine: params.slow_routine_cycles} \
@@ -66,20 +69,23 @@ class GondolaFirmware:
         self._loaded = False
 
     # -- loading ---------------------------------------------------------------------------------
+    def parts(self) -> tuple:
+        """The firmware's parts: one concern each, with its RAM (init_ram) and its `@isr`s."""
+        return (self.analog, self.anemometer, self.motors, self.compass, self.uplink, self.gps,
+                self.telemetry, self.ring)
+
     def isrs(self) -> dict:
-        """Interrupt source name -> ISR (generator function)."""
-        return {
-            "T1": self.telemetry.t1_isr,
-            "T2": self.analog.t2_isr,
-            "ADC": self.analog.adc_isr,
-            "T3": self.anemometer.t3_isr,
-            "IC1": self.anemometer.ic1_isr,
-            "PWM": self.motors.pwm_isr,
-            "U1RX": self.uplink.u1rx_isr,
-            "U1TX": self.ring.u1tx_isr,
-            "U2RX": self.gps.u2rx_isr,
-            "MI2C": self.compass.mi2c_isr,
-        }
+        """Interrupt source name -> ISR (generator function), from the parts' `@isr` declarations
+        (isr.py), each built once with the "artificially slow ISR" option's extra cycles."""
+        out = {}
+        hal = self.hal
+        for part in self.parts():
+            for decl in declared_isrs(part):
+                if decl.source in out:
+                    raise ValueError(f"two ISRs declared for {decl.source}")
+                out[decl.source] = decl.bind(part, hal.clear_flag, hal.source(decl.source),
+                                             self.extra_cycles.get(decl.source, 0))
+        return out
 
     def load(self) -> "GondolaFirmware":
         """Put main and the ISRs on the MCU (flash them); call before `mcu.power_on()`."""

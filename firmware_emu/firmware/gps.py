@@ -15,15 +15,21 @@ and a 2D/3D or GPS + dead-reckoning fix) drives the IMU status bit and the main 
 from protocol.link import GPS as GPS_PACKET
 from protocol.sigframe import frame as sig_frame
 from protocol.ubx import UbxParser
+from protocol.ubx_messages import BY_NAME as UBX
 
 from . import costs as C
-from .packing import payload_packer
+from .isr import isr
+from .packing import payload_packer, payload_unpacker
 from .priorities import PRIORITIES
 
 ONE_BYTE = [bytes((b,)) for b in range(256)]
 FIX_TYPES_WITH_POSITION = (2, 3, 4)   # 2D, 3D, GPS + dead reckoning (NAV-SOL gpsFix)
 I2_MAX = 0x7FFF
 _PACK = payload_packer(GPS_PACKET.layout)
+# the fields kept of each NAV message (C: the struct members copied out of the receive buffer)
+_POSLLH = payload_unpacker(UBX["NAV-POSLLH"].layout, "iTOW", "lat", "lon", "hMSL", "hAcc")
+_VELNED = payload_unpacker(UBX["NAV-VELNED"].layout, "iTOW", "velN", "velE", "velD")
+_SOL = payload_unpacker(UBX["NAV-SOL"].layout, "iTOW", "gpsFix", "flags", "numSV")
 
 
 def _sat16(v):
@@ -33,14 +39,8 @@ def _sat16(v):
 class GpsForwarder:
     def __init__(self, fw):
         self.fw = fw
-        self.sfr = fw.mcu.sfr
-        self.irq = fw.mcu.irq
-        self.cpu = fw.mcu.cpu
-        self.src = fw.mcu.irq["U2RX"]
-        # U2STAbits.URXDA, U2STAbits.OERR, U2RXREG: the access paths, bound once (a byte each)
-        self._urxda = self.sfr.field_reader("U2STA", "URXDA")
-        self._oerr = self.sfr.field_reader("U2STA", "OERR")
-        self._rxreg = self.sfr.reader("U2RXREG")
+        self.hal = fw.hal
+        self.rx = fw.hal.uart_rx(2)
         self.critical_ipl = PRIORITIES["T1"]
         self.init_ram()
 
@@ -64,51 +64,49 @@ class GpsForwarder:
         c = self.parser.stats
         return c["checksum_errors"] + c["length_errors"]
 
+    @isr("U2RX", prologue=C.ISR_PROLOGUE)
     def u2rx_isr(self):
-        self.irq.clear_flag(self.src)      # IFS1bits.U2RXIF = 0
-        yield C.ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("U2RX")
-        if extra:
-            yield extra
         feed = self.parser.feed
-        urxda, rxreg = self._urxda, self._rxreg
+        rx = self.rx
+        urxda, rxreg = rx.data_available, rx.read_byte
         while urxda():                   # while (U2STAbits.URXDA)
             frames = feed(ONE_BYTE[rxreg() & 0xFF])
             yield C.PARSER_PER_BYTE + C.UART_RX_LOOP
             for f in frames:
                 yield from self._frame(f)
-        if self._oerr():
+        if rx.overrun():
             self.overruns += 1
             self.fw.note_overrun()
-            self.sfr.U2STA.OERR = 0
+            rx.clear_overrun()
             yield C.UART_OERR_HANDLE
         yield C.UART_OERR_CHECK + C.ISR_EPILOGUE
 
     def _frame(self, frame):
         name = frame.name
-        f = frame.fields
-        if f is None:
+        if frame.fields is None:
             return
         if name == "NAV-POSLLH":
-            self.posllh = (f["iTOW"], f["lat"], f["lon"], f["hMSL"], f["hAcc"])
+            self.posllh = _POSLLH(frame.payload)
         elif name == "NAV-VELNED":
-            self.velned = (f["iTOW"], f["velN"], f["velE"], f["velD"])
+            self.velned = _VELNED(frame.payload)
         elif name == "NAV-SOL":
-            fix_ok = bool(f["flags"] & 1)
-            self.sol = (f["iTOW"], f["gpsFix"] if fix_ok else 0, f["numSV"])
-            self.fix_ok = fix_ok and f["gpsFix"] in FIX_TYPES_WITH_POSITION
+            sol = self.sol = _SOL(frame.payload)
+            fix_ok = bool(sol.flags & 1)
+            self.fix_ok = fix_ok and sol.gpsFix in FIX_TYPES_WITH_POSITION
         else:
             return
         yield C.UBX_FRAME_STORE
         p, v, s = self.posllh, self.velned, self.sol
         if p is None or v is None or s is None:
             return
-        itow = p[0]
-        if v[0] != itow or s[0] != itow or itow == self.last_sent_itow:
+        itow = p.iTOW
+        if v.iTOW != itow or s.iTOW != itow or itow == self.last_sent_itow:
             return
         self.last_sent_itow = itow
         payload = _PACK(
-            itow, p[1], p[2], p[3], p[4], _sat16(v[1]), _sat16(v[2]), _sat16(v[3]), s[1], s[2] & 0xFF)
+            itow_ms=itow, lat_1e7deg=p.lat, lon_1e7deg=p.lon, hmsl_mm=p.hMSL, hacc_mm=p.hAcc,
+            vel_n_cms=_sat16(v.velN), vel_e_cms=_sat16(v.velE), vel_d_cms=_sat16(v.velD),
+            fix_type=s.gpsFix if s.flags & 1 else 0, num_sv=s.numSV)
         packet = sig_frame(GPS_PACKET.signature, payload)
         yield C.GPS_PACKET_BUILD
         if self.fw.busy_wait_downlink:
@@ -118,11 +116,11 @@ class GpsForwarder:
                 self.epochs_dropped += 1
                 self.fw.note_dropped_packet()
             return
-        cpu = self.cpu
-        saved = cpu.ipl
-        cpu.set_ipl(self.critical_ipl)     # SET_AND_SAVE_CPU_IPL(saved, 3): T1 is the other producer
+        hal = self.hal
+        saved = hal.cpu.ipl
+        hal.set_ipl(self.critical_ipl)     # SET_AND_SAVE_CPU_IPL(saved, 3): T1 is the other producer
         ok = yield from self.fw.ring.push(packet)
-        cpu.set_ipl(saved)                 # RESTORE_CPU_IPL(saved)
+        hal.set_ipl(saved)                 # RESTORE_CPU_IPL(saved)
         yield C.CRITICAL_SECTION
         if ok:
             self.epochs_sent += 1

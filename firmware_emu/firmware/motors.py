@@ -18,6 +18,7 @@ time-out is active until the first command.
 """
 from .. import board
 from . import costs as C
+from .isr import isr
 
 PTPER_50HZ = 9215
 PTCON_RUN = 0x8008         # PTEN, PTCKPS = 10 (1:16), PTOPS = 1:1, PTMOD = 00 (free running)
@@ -38,9 +39,7 @@ def pdc_for_permille(permille: int) -> int:
 class Motors:
     def __init__(self, fw):
         self.fw = fw
-        self.sfr = fw.mcu.sfr
-        self.irq = fw.mcu.irq
-        self.pwm_src = fw.mcu.irq["PWM"]
+        self.sfr = fw.hal.sfr
         self.timeout_frames = -(-fw.params.motor_timeout_ms // FRAME_MS)   # ceil
         self._relay_bits = {}
         for m, pin in _RELAYS.items():
@@ -84,12 +83,8 @@ class Motors:
         self.applied[m] = permille
 
     # -- the PWM ISR (thesis: clear the flag for the next pulse) -----------------------------------
+    @isr("PWM", prologue=C.SMALL_ISR_PROLOGUE)
     def pwm_isr(self):
-        self.irq.clear_flag(self.pwm_src)   # IFS2bits.PWMIF = 0
-        yield C.SMALL_ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("PWM")
-        if extra:
-            yield extra
         self.frames_since_command += 1
         if self.frames_since_command >= self.timeout_frames and not self.timed_out:
             self.timed_out = True

@@ -18,8 +18,10 @@ from protocol.link import (IMU, RESET_CAUSES, STATUS_COMPASS_OK, STATUS_GPS_FIX,
                            STATUS_MOTOR_TIMEOUT, STATUS_TICK_OVERRUN, STATUS_UART_OVERRUN)
 from protocol.sigframe import frame as sig_frame
 
+from .. import board
 from . import costs as C
 from .analog import SCANS_PER_TICK
+from .isr import isr
 from .packing import payload_packer
 
 PR1_20MS = 2303
@@ -27,13 +29,14 @@ T1CON_RUN = 0x8020         # TON, TCKPS = 10 (1:64)
 JUST_RESET_PACKETS = 50
 _PACK = payload_packer(IMU.layout)
 _CAUSE_INDEX = {name: i for i, name in enumerate(RESET_CAUSES)}
+# where each sensor's average is in the scan (board.ADC_CHANNELS order)
+_GYRO, _ACCEL_X, _ACCEL_Y, _VANE, _GYRO_TEMP = (board.ADC_CHANNELS.index(ch) for ch in (
+    board.ADC_GYRO_RATE, board.ADC_ACCEL_X, board.ADC_ACCEL_Y, board.ADC_WIND_VANE, board.ADC_GYRO_TEMP))
 
 
 class Telemetry:
     def __init__(self, fw):
         self.fw = fw
-        self.irq = fw.mcu.irq
-        self.src = fw.mcu.irq["T1"]
         self.init_ram()
 
     def init_ram(self):
@@ -44,13 +47,9 @@ class Telemetry:
         self.uart_overrun_latch = False
         self.tick_overrun_latch = False
 
+    @isr("T1", prologue=C.ISR_PROLOGUE)
     def t1_isr(self):
         fw = self.fw
-        self.irq.clear_flag(self.src)        # IFS0bits.T1IF = 0
-        yield C.ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = fw.extra_cycles.get("T1")
-        if extra:
-            yield extra
         self.tick += 1
         tick = self.tick
         yield C.T1_TICK_BOOKKEEPING
@@ -74,14 +73,16 @@ class Telemetry:
         self.tick_overrun_latch = False
         uplink, gps, motors = fw.uplink, fw.gps, fw.motors
         overruns = uplink.overruns + gps.overruns
-        # board.py channel order: AN0 gyro, AN1 accel x, AN2 accel y, AN3 vane, AN4 gyro temperature
         payload = _PACK(
-            self.seq, status, tick & 0xFFFF,
-            avg[1], avg[2], avg[0], avg[4], avg[3],
-            fw.compass.heading_tenths, fw.anemometer.period_ticks,
-            motors.applied[1], motors.applied[2],
-            uplink.good & 0xFFFF, uplink.bad & 0xFFFF, gps.good & 0xFFFF, gps.bad & 0xFFFF,
-            _CAUSE_INDEX[fw.reset_cause], overruns if overruns < 255 else 255)
+            seq=self.seq, status=status, tick=tick & 0xFFFF,
+            accel_x_raw=avg[_ACCEL_X], accel_y_raw=avg[_ACCEL_Y], gyro_raw=avg[_GYRO],
+            gyro_temp_raw=avg[_GYRO_TEMP], vane_raw=avg[_VANE], compass_tenths_deg=fw.compass.heading_tenths,
+            anemo_period_ticks=fw.anemometer.period_ticks,
+            motor1_permille=motors.applied[1], motor2_permille=motors.applied[2],
+            cmd_good=uplink.good & 0xFFFF, cmd_bad=uplink.bad & 0xFFFF,
+            gps_good=gps.good & 0xFFFF, gps_bad=gps.bad & 0xFFFF,
+            reset_cause=_CAUSE_INDEX[fw.reset_cause],
+            uart_overruns=overruns if overruns < 255 else 255)
         self.seq = (self.seq + 1) & 0xFF
         yield C.T1_FILL_FIELDS + C.T1_COUNTERS
         packet = sig_frame(IMU.signature, payload)

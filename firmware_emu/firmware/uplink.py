@@ -15,10 +15,11 @@ is counted in `cmd_bad` and never applied.
 A receive overrun (OERR, the ISR was held off for more than 5 byte times) is counted once;
 the bytes still in the FIFO are read first, then OERR is cleared (which restarts reception).
 """
-from protocol.link import LinkParser
+from protocol.link import UPLINK, LinkParser
 
 from ..mcu import RESET
 from . import costs as C
+from .isr import isr
 
 ONE_BYTE = [bytes((b,)) for b in range(256)]
 BAD_COUNTERS = ("checksum_errors", "length_errors", "stop_errors", "field_errors")
@@ -27,23 +28,25 @@ BAD_COUNTERS = ("checksum_errors", "length_errors", "stop_errors", "field_errors
 class Uplink:
     def __init__(self, fw):
         self.fw = fw
-        self.sfr = fw.mcu.sfr
-        self.irq = fw.mcu.irq
-        self.src = fw.mcu.irq["U1RX"]
         # The bench's instruments, not the firmware's RAM (a reset keeps them): each gets every
         # packet the parser accepted, before it is acted on (tests/e2e audits them).
         self.listeners = []
-        # U1STAbits.URXDA, U1STAbits.OERR, U1RXREG: the access paths, bound once (a byte each)
-        self._urxda = self.sfr.field_reader("U1STA", "URXDA")
-        self._oerr = self.sfr.field_reader("U1STA", "OERR")
-        self._rxreg = self.sfr.reader("U1RXREG")
+        self.rx = fw.hal.uart_rx(1)
+        # the dispatch, from the uplink table: each packet type's handler is the method
+        # `on_<name>` (a generator of the handling's cycles); a type without one is an error here
+        self._handlers = {}
+        for t in UPLINK.types:
+            handler = getattr(self, f"on_{t.name.lower()}", None)
+            if handler is None:
+                raise TypeError(f"Uplink: no handler on_{t.name.lower()} for the uplink's {t.name} packet")
+            self._handlers[t.name] = handler
         self.init_ram()
 
     def init_ram(self):
         self.parser = LinkParser("up")
         self.good = 0
         self.overruns = 0
-        self.by_name = {"MOTORS": 0, "RESET_PIC": 0, "RESET_COMPASS": 0, "HEARTBEAT": 0}
+        self.by_name = {t.name: 0 for t in UPLINK.types}
         self.last_heartbeat = None      # (gs_time_ms, seq)
 
     @property
@@ -51,23 +54,20 @@ class Uplink:
         c = self.parser.stats
         return sum(c[k] for k in BAD_COUNTERS)
 
+    @isr("U1RX", prologue=C.ISR_PROLOGUE)
     def u1rx_isr(self):
-        self.irq.clear_flag(self.src)    # IFS0bits.U1RXIF = 0
-        yield C.ISR_PROLOGUE + C.CLEAR_FLAG
-        extra = self.fw.extra_cycles.get("U1RX")
-        if extra:
-            yield extra
         feed = self.parser.feed
-        urxda, rxreg = self._urxda, self._rxreg
+        rx = self.rx
+        urxda, rxreg = rx.data_available, rx.read_byte
         while urxda():                   # while (U1STAbits.URXDA)
             packets = feed(ONE_BYTE[rxreg() & 0xFF])
             yield C.PARSER_PER_BYTE + C.UART_RX_LOOP
             for p in packets:
                 yield from self._dispatch(p)
-        if self._oerr():
+        if rx.overrun():
             self.overruns += 1
             self.fw.note_overrun()
-            self.sfr.U1STA.OERR = 0
+            rx.clear_overrun()
             yield C.UART_OERR_HANDLE
         yield C.UART_OERR_CHECK + C.ISR_EPILOGUE
 
@@ -77,15 +77,20 @@ class Uplink:
             listener(packet)
         self.good += 1
         self.by_name[name] += 1
-        yield C.LINK_PACKET_DISPATCH
-        f = packet.fields
-        if name == "MOTORS":
-            yield from self.fw.motors.apply(f["motor1_permille"], f["motor2_permille"])
-        elif name == "RESET_PIC":
-            yield RESET
-        elif name == "RESET_COMPASS":
-            self.fw.compass.request_reset()
-            yield C.COMPASS_RESET_REQUEST
-        else:
-            self.last_heartbeat = (f["gs_time_ms"], f["seq"])
-            yield C.HEARTBEAT_STORE
+        yield C.LINK_PACKET_DISPATCH            # switch (SIG1), the good-packet counter
+        yield from self._handlers[name](packet.fields)
+
+    # -- the handlers, one per uplink packet type (protocol.link.UPLINK) ----------------------------
+    def on_motors(self, f):
+        yield from self.fw.motors.apply(f["motor1_permille"], f["motor2_permille"])
+
+    def on_reset_pic(self, f):
+        yield RESET
+
+    def on_reset_compass(self, f):
+        self.fw.compass.request_reset()
+        yield C.COMPASS_RESET_REQUEST
+
+    def on_heartbeat(self, f):
+        self.last_heartbeat = (f["gs_time_ms"], f["seq"])
+        yield C.HEARTBEAT_STORE
