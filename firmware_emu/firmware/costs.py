@@ -75,13 +75,52 @@ ADC_BOOKKEEPING = 4
 IC1_CAPTURE = 8           # MOV IC1BUF ; CLR TMR3 ; test the reference flag ; store the period
 T3_TIMEOUT = 4            # period = 0 ; reference = 0
 
-# -- U1RX / U2RX: byte-wise parsers -----------------------------------------------------------------
+# -- U1RX / U2RX: the byte-wise receivers (ubx_receiver.py, command_receiver.py) -------------------
 UART_OERR_CHECK = 2       # BTSC UxSTA, #OERR
 UART_OERR_HANDLE = 6      # count (saturating) and BCLR UxSTA, #OERR
-UART_RX_LOOP = 3          # BTSC UxSTA, #URXDA + BRA back
-#: The C parser's state machine per byte: switch on the state (jump table ~6), compare/store
-#: the byte, the incremental Fletcher-8 (3), the byte counter test, the state update.
-PARSER_PER_BYTE = 22
+UART_RX_LOOP = 3          # BTSS UxSTA, #URXDA + BRA back: the ISR's while (UxSTAbits.URXDA)
+#: Every byte, whatever the state: MOV UxRXREG, W0 (1); the switch on the state as C30 compiles a
+#: dense one, MOV state, W1 ; SUB W1, #n, [W15] ; BRA GTU, default (1 each) ; BRA W1 (2) into the
+#: jump table ; BRA case (2) = 7; the case's break, BRA to the loop (2).
+RX_BYTE = 1 + 7 + 2
+RX_STATE_STORE = 2        # MOV #next, W2 ; MOV W2, state
+RX_COMPARE_LITERAL = 3    # MOV #lit, W2 ; CP.B W0, W2 ; BRA cond (not taken 1)
+#: The running Fletcher-8 with the byte in WREG: ADD.B ck_a (ck_a += W0) ; MOV.B ck_a, WREG ;
+#: ADD.B ck_b (ck_b += W0): 1 cycle each.
+FLETCHER_STEP = 3
+#: buf[count++] = b: MOV count, W1 ; MOV #buf, W2 ; MOV.B W0, [W2+W1] ; INC count
+RX_BUFFER_STORE = 4
+#: count == len ?: MOV len, W0 ; CP count ; BRA NZ
+RX_COUNT_TEST = 3
+# per state of the UBX receiver (its C is in ubx_receiver.py's docstring)
+UBX_SYNC1 = RX_BYTE + RX_COMPARE_LITERAL + RX_STATE_STORE                     # 15
+UBX_SYNC2 = RX_BYTE + 2 * RX_COMPARE_LITERAL                                    # 16: 0x62, else 0xB5
+UBX_CLASS = RX_BYTE + 3 + RX_STATE_STORE       # MOV.B WREG to cls, ck_a, ck_b: 15
+UBX_ID = RX_BYTE + 1 + FLETCHER_STEP + RX_STATE_STORE                           # 16
+UBX_LEN1 = RX_BYTE + 2 + FLETCHER_STEP + RX_STATE_STORE   # MOV.B + CLR.B of len's high byte: 17
+#: the high byte stored (1), the Fletcher step, len > UBX_BUFFER_BYTES ? (MOV len, W1 ; MOV #64,
+#: W2 ; CP ; BRA GTU: 4), CLR count (1), len == 0 ? (CP0 ; BRA Z: 2), the next state: 23
+UBX_LEN2 = RX_BYTE + 1 + FLETCHER_STEP + 4 + 1 + 2 + RX_STATE_STORE
+UBX_PAYLOAD = RX_BYTE + RX_BUFFER_STORE + FLETCHER_STEP + RX_COUNT_TEST         # 20
+UBX_CK_A = RX_BYTE + 2 + RX_STATE_STORE        # CP.B ck_a ; BRA NZ: 14
+#: CP.B ck_b ; BRA NZ (2), INC frames (1), CLR state (1), then the frame's identity, (class, id,
+#: length) against the three NAV messages the firmware keeps: CP.B, BRA per test (~8): 22
+UBX_CK_B = RX_BYTE + 2 + 1 + 1 + 8
+# per state of the command receiver (its C is in command_receiver.py's docstring)
+CMD_HUNT = RX_BYTE + RX_COMPARE_LITERAL + RX_STATE_STORE                      # 15
+#: switch (b) over the 4 signatures as C30 compiles a sparse one, a compare chain (3 per case,
+#: 2.5 cases on average: 8), len = n (2), ck_a = 0xA5 + b ; ck_b = 0xA5 + ck_a (MOV #0xA5, W1 ;
+#: ADD.B ; MOV.B ; ADD.B ; MOV.B: 5), sig = b (1), CLR count (1), the next state: 29
+CMD_SIG1 = RX_BYTE + 8 + 2 + 5 + 1 + 1 + RX_STATE_STORE
+#: the chain falls through all 4 cases (12), signature_errors++ (1), b == 0xA5 ? (3), state: 28
+CMD_SIG1_UNKNOWN = RX_BYTE + 12 + 1 + RX_COMPARE_LITERAL + RX_STATE_STORE
+CMD_PAYLOAD = UBX_PAYLOAD                      # the same buffer store, Fletcher step and count test
+CMD_CK = UBX_CK_A                              # CK_A or CK_B: compare, branch, next state
+#: CP.B #0x0A ; BRA NZ (2), CLR state (1); an accepted packet's range checks come on top
+CMD_STOP = RX_BYTE + 2 + 1
+#: One field range check at STOP: MOV field, W1 ; MOV #lo, W2 ; CP ; BRA LT ; MOV #hi, W2 ; CP ;
+#: BRA GT (a magic's equality is the same length)
+CMD_FIELD_CHECK = 7
 LINK_PACKET_DISPATCH = 10  # switch on SIG1, the good-packet counter
 #: MOTORS: per motor |p| (3), p * stop_counts (MUL, 1) / 1000 (divide, 18), + stop_counts, << 1 (2),
 #: the relay pin (BSET/BCLR 1), the PDC store (1) and the applied value (1): ~28; two motors.

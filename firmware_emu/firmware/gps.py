@@ -1,9 +1,9 @@
 """U2RX: the GPS receiver's UBX stream, parsed byte by byte (thesis 4.1.8), and the GPS packet
 forwarded to the ground station once per receiver epoch.
 
-Each byte raises U2RXIF; the ISR feeds every byte in the FIFO to protocol's `UbxParser`, one at
-a time (the C parser computes the Fletcher-8 as the bytes come and keeps only the fields it
-needs). Of each checked frame the firmware keeps:
+Each byte raises U2RXIF; the ISR runs every byte in the FIFO, one at a time, through the
+firmware's own UBX receiver (ubx_receiver.py: a C-like state machine with its running
+Fletcher-8 and a 64-byte buffer). Of each checked frame the firmware keeps:
   NAV-POSLLH  iTOW, lat, lon, hMSL, hAcc
   NAV-VELNED  iTOW, velN, velE, velD (cm/s, saturated to 16 bits in the packet)
   NAV-SOL     iTOW, gpsFix, flags.gpsfixOK, numSV
@@ -13,16 +13,15 @@ them in), the GPS packet is built and queued on the downlink ring inside a criti
 and a 2D/3D or GPS + dead-reckoning fix) drives the IMU status bit and the main loop's LED.
 """
 from protocol.link import GPS as GPS_PACKET
-from protocol.sigframe import frame as sig_frame
-from protocol.ubx import UbxParser
 from protocol.ubx_messages import BY_NAME as UBX
 
 from . import costs as C
+from .framing import frame_packet
 from .isr import isr
 from .packing import payload_packer, payload_unpacker
 from .priorities import PRIORITIES
+from .ubx_receiver import UbxReceiver
 
-ONE_BYTE = [bytes((b,)) for b in range(256)]
 FIX_TYPES_WITH_POSITION = (2, 3, 4)   # 2D, 3D, GPS + dead reckoning (NAV-SOL gpsFix)
 I2_MAX = 0x7FFF
 _PACK = payload_packer(GPS_PACKET.layout)
@@ -30,6 +29,10 @@ _PACK = payload_packer(GPS_PACKET.layout)
 _POSLLH = payload_unpacker(UBX["NAV-POSLLH"].layout, "iTOW", "lat", "lon", "hMSL", "hAcc")
 _VELNED = payload_unpacker(UBX["NAV-VELNED"].layout, "iTOW", "velN", "velE", "velD")
 _SOL = payload_unpacker(UBX["NAV-SOL"].layout, "iTOW", "gpsFix", "flags", "numSV")
+POSLLH, VELNED, SOL = 1, 2, 3
+#: (class, id, payload length) -> which NAV message: the frame's identity, as UBX_CK_B tests it
+NAV_KEYS = {(m.msg_class, m.msg_id, m.layout.size): kind for m, kind in (
+    (UBX["NAV-POSLLH"], POSLLH), (UBX["NAV-VELNED"], VELNED), (UBX["NAV-SOL"], SOL))}
 
 
 def _sat16(v):
@@ -42,10 +45,11 @@ class GpsForwarder:
         self.hal = fw.hal
         self.rx = fw.hal.uart_rx(2)
         self.critical_ipl = PRIORITIES["T1"]
+        self.receiver = UbxReceiver()
         self.init_ram()
 
     def init_ram(self):
-        self.parser = UbxParser()
+        self.receiver.reset()
         self.posllh = None
         self.velned = None
         self.sol = None
@@ -57,23 +61,24 @@ class GpsForwarder:
 
     @property
     def good(self):
-        return self.parser.stats["frames"]
+        return self.receiver.frames
 
     @property
     def bad(self):
-        c = self.parser.stats
-        return c["checksum_errors"] + c["length_errors"]
+        r = self.receiver
+        return r.checksum_errors + r.length_errors
 
     @isr("U2RX", prologue=C.ISR_PROLOGUE)
     def u2rx_isr(self):
-        feed = self.parser.feed
+        receiver = self.receiver
+        step = receiver.byte
         rx = self.rx
         urxda, rxreg = rx.data_available, rx.read_byte
         while urxda():                   # while (U2STAbits.URXDA)
-            frames = feed(ONE_BYTE[rxreg() & 0xFF])
-            yield C.PARSER_PER_BYTE + C.UART_RX_LOOP
-            for f in frames:
-                yield from self._frame(f)
+            yield step(rxreg() & 0xFF) + C.UART_RX_LOOP
+            if receiver.ready:
+                receiver.ready = False
+                yield from self._frame(receiver)
         if rx.overrun():
             self.overruns += 1
             self.fw.note_overrun()
@@ -81,20 +86,20 @@ class GpsForwarder:
             yield C.UART_OERR_HANDLE
         yield C.UART_OERR_CHECK + C.ISR_EPILOGUE
 
-    def _frame(self, frame):
-        name = frame.name
-        if frame.fields is None:
-            return
-        if name == "NAV-POSLLH":
-            self.posllh = _POSLLH(frame.payload)
-        elif name == "NAV-VELNED":
-            self.velned = _VELNED(frame.payload)
-        elif name == "NAV-SOL":
-            sol = self.sol = _SOL(frame.payload)
+    def _frame(self, receiver):
+        """ubx_frame(): a checked frame is in the receiver's buffer."""
+        kind = NAV_KEYS.get((receiver.msg_class, receiver.msg_id, receiver.length))
+        if kind is None:
+            return                                       # a valid frame the firmware ignores
+        buf = receiver.buf
+        if kind == POSLLH:
+            self.posllh = _POSLLH(buf)
+        elif kind == VELNED:
+            self.velned = _VELNED(buf)
+        else:
+            sol = self.sol = _SOL(buf)
             fix_ok = bool(sol.flags & 1)
             self.fix_ok = fix_ok and sol.gpsFix in FIX_TYPES_WITH_POSITION
-        else:
-            return
         yield C.UBX_FRAME_STORE
         p, v, s = self.posllh, self.velned, self.sol
         if p is None or v is None or s is None:
@@ -107,7 +112,7 @@ class GpsForwarder:
             itow_ms=itow, lat_1e7deg=p.lat, lon_1e7deg=p.lon, hmsl_mm=p.hMSL, hacc_mm=p.hAcc,
             vel_n_cms=_sat16(v.velN), vel_e_cms=_sat16(v.velE), vel_d_cms=_sat16(v.velD),
             fix_type=s.gpsFix if s.flags & 1 else 0, num_sv=s.numSV)
-        packet = sig_frame(GPS_PACKET.signature, payload)
+        packet = frame_packet(GPS_PACKET.signature, payload)
         yield C.GPS_PACKET_BUILD
         if self.fw.busy_wait_downlink:
             if self.fw.ring.post(packet):               # T1 sends it after the next IMU packet

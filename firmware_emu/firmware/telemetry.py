@@ -16,11 +16,11 @@ IMU status bits (protocol.link.STATUS), as this firmware sets them:
 """
 from protocol.link import (IMU, RESET_CAUSES, STATUS_COMPASS_OK, STATUS_GPS_FIX, STATUS_JUST_RESET,
                            STATUS_MOTOR_TIMEOUT, STATUS_TICK_OVERRUN, STATUS_UART_OVERRUN)
-from protocol.sigframe import frame as sig_frame
 
 from .. import board
 from . import costs as C
 from .analog import SCANS_PER_TICK
+from .framing import frame_packet
 from .isr import isr
 from .packing import payload_packer
 
@@ -85,7 +85,7 @@ class Telemetry:
             uart_overruns=overruns if overruns < 255 else 255)
         self.seq = (self.seq + 1) & 0xFF
         yield C.T1_FILL_FIELDS + C.T1_COUNTERS
-        packet = sig_frame(IMU.signature, payload)
+        packet = frame_packet(IMU.signature, payload)
         yield C.T1_CHECKSUM
         self.packets_built += 1
         ring = fw.ring

@@ -1,10 +1,10 @@
-"""U1RX: the ground station's commands, parsed byte by byte as they arrive (thesis 4.1.2, 4.1.7).
+"""U1RX: the ground station's commands, received byte by byte as they arrive (thesis 4.1.2, 4.1.7).
 
 Each received byte raises U1RXIF (URXISEL = 00); the ISR reads every byte the FIFO holds and
-feeds it, one at a time, to protocol's ground-link parser (`LinkParser("up")`), which is what
-the C's byte-wise state machine does: sync on 0xA5, SIG1 selects the length, then the
-Fletcher-8 and the stop byte. Only a whole, checked packet is acted on; everything the parser
-rejects (checksum, stop byte, unknown signature, a field out of range such as a wrong magic)
+runs each, one at a time, through the firmware's own command receiver (command_receiver.py: a
+C-like state machine, sync on 0xA5, SIG1 selects the length, the running Fletcher-8, the stop
+byte, the field ranges). Only a whole, checked packet is acted on; everything the receiver
+rejects (unknown signature, checksum, stop byte, a field out of range such as a wrong magic)
 is counted in `cmd_bad` and never applied.
 
   MOTORS         duty and relay direction of both ESCs (motors.py), resets the command watchdog
@@ -15,35 +15,46 @@ is counted in `cmd_bad` and never applied.
 A receive overrun (OERR, the ISR was held off for more than 5 byte times) is counted once;
 the bytes still in the FIFO are read first, then OERR is cleared (which restarts reception).
 """
-from protocol.link import UPLINK, LinkParser
+from typing import Any, NamedTuple
+
+from protocol.link import UPLINK
 
 from ..mcu import RESET
 from . import costs as C
+from .command_receiver import CommandReceiver
 from .isr import isr
+from .packing import payload_unpacker
 
-ONE_BYTE = [bytes((b,)) for b in range(256)]
-BAD_COUNTERS = ("checksum_errors", "length_errors", "stop_errors", "field_errors")
+
+class AcceptedCommand(NamedTuple):
+    """What the bench's listeners get of each accepted packet (not the C's: it has no copy)."""
+    name: str
+    signature: int
+    fields: Any                 # the payload's fields by name (a named tuple)
+    raw: bytes                  # SIG0 .. STOP
 
 
 class Uplink:
     def __init__(self, fw):
         self.fw = fw
         # The bench's instruments, not the firmware's RAM (a reset keeps them): each gets every
-        # packet the parser accepted, before it is acted on (tests/e2e audits them).
+        # packet the receiver accepted, before it is acted on (tests/e2e audits them).
         self.listeners = []
         self.rx = fw.hal.uart_rx(1)
-        # the dispatch, from the uplink table: each packet type's handler is the method
-        # `on_<name>` (a generator of the handling's cycles); a type without one is an error here
-        self._handlers = {}
+        # the dispatch, from the uplink table: per SIG1, the payload's fields by name (the C's
+        # struct of that command) and the handler `on_<name>` (a generator of the handling's
+        # cycles); a packet type without a handler is an error here
+        self._dispatch_by_signature = {}
         for t in UPLINK.types:
             handler = getattr(self, f"on_{t.name.lower()}", None)
             if handler is None:
                 raise TypeError(f"Uplink: no handler on_{t.name.lower()} for the uplink's {t.name} packet")
-            self._handlers[t.name] = handler
+            self._dispatch_by_signature[t.signature] = (t.name, payload_unpacker(t.layout), handler)
+        self.receiver = CommandReceiver()
         self.init_ram()
 
     def init_ram(self):
-        self.parser = LinkParser("up")
+        self.receiver.reset()
         self.good = 0
         self.overruns = 0
         self.by_name = {t.name: 0 for t in UPLINK.types}
@@ -51,19 +62,19 @@ class Uplink:
 
     @property
     def bad(self):
-        c = self.parser.stats
-        return sum(c[k] for k in BAD_COUNTERS)
+        return self.receiver.bad
 
     @isr("U1RX", prologue=C.ISR_PROLOGUE)
     def u1rx_isr(self):
-        feed = self.parser.feed
+        receiver = self.receiver
+        step = receiver.byte
         rx = self.rx
         urxda, rxreg = rx.data_available, rx.read_byte
         while urxda():                   # while (U1STAbits.URXDA)
-            packets = feed(ONE_BYTE[rxreg() & 0xFF])
-            yield C.PARSER_PER_BYTE + C.UART_RX_LOOP
-            for p in packets:
-                yield from self._dispatch(p)
+            yield step(rxreg() & 0xFF) + C.UART_RX_LOOP
+            if receiver.ready:
+                receiver.ready = False
+                yield from self._dispatch(receiver)
         if rx.overrun():
             self.overruns += 1
             self.fw.note_overrun()
@@ -71,18 +82,21 @@ class Uplink:
             yield C.UART_OERR_HANDLE
         yield C.UART_OERR_CHECK + C.ISR_EPILOGUE
 
-    def _dispatch(self, packet):
-        name = packet.name
-        for listener in self.listeners:
-            listener(packet)
+    def _dispatch(self, receiver):
+        name, unpack, handler = self._dispatch_by_signature[receiver.command.signature]
+        fields = unpack(receiver.buf)
+        if self.listeners:
+            packet = AcceptedCommand(name, receiver.command.signature, fields, receiver.packet_bytes())
+            for listener in self.listeners:
+                listener(packet)
         self.good += 1
         self.by_name[name] += 1
         yield C.LINK_PACKET_DISPATCH            # switch (SIG1), the good-packet counter
-        yield from self._handlers[name](packet.fields)
+        yield from handler(fields)
 
     # -- the handlers, one per uplink packet type (protocol.link.UPLINK) ----------------------------
     def on_motors(self, f):
-        yield from self.fw.motors.apply(f["motor1_permille"], f["motor2_permille"])
+        yield from self.fw.motors.apply(f.motor1_permille, f.motor2_permille)
 
     def on_reset_pic(self, f):
         yield RESET
@@ -92,5 +106,5 @@ class Uplink:
         yield C.COMPASS_RESET_REQUEST
 
     def on_heartbeat(self, f):
-        self.last_heartbeat = (f["gs_time_ms"], f["seq"])
+        self.last_heartbeat = (f.gs_time_ms, f.seq)
         yield C.HEARTBEAT_STORE

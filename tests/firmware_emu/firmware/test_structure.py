@@ -88,7 +88,9 @@ def test_the_slow_routine_option_reaches_only_the_named_isr():
 
 def test_the_uplink_dispatch_has_a_handler_for_every_uplink_packet_type():
     fw = GondolaFirmware(MCU())
-    assert sorted(fw.uplink._handlers) == sorted(t.name for t in UPLINK.types)
+    dispatch = fw.uplink._dispatch_by_signature
+    assert sorted(dispatch) == sorted(t.signature for t in UPLINK.types)
+    assert sorted(name for name, _, _ in dispatch.values()) == sorted(t.name for t in UPLINK.types)
     assert sorted(fw.uplink.by_name) == sorted(t.name for t in UPLINK.types)
 
 
