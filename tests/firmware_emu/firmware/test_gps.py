@@ -91,3 +91,13 @@ def test_unknown_but_valid_ubx_frames_are_good_and_ignored():
     rig.run_until(end + ms(10))
     assert [g["itow_ms"] for g in gps_packets(rig)] == [3000]
     assert rig.fw.gps.good == 4 and rig.fw.gps.bad == 0
+
+
+@pytest.mark.parametrize("fix,is_fix", [(1, False), (2, True), (3, True), (4, True), (5, False)])
+def test_gps_fix_means_gpsfixok_and_a_fix_with_a_position(fix, is_fix):
+    # docs/protocol.md: gpsFix 2, 3 or 4 with gpsfixOK; 5 (time only) has no position
+    rig = Rig().power_on()
+    rig.feed_gps_epochs(0.05, 0.25, 2, make=lambda k: ubx_epoch(1000 + 250 * k, fix=fix))
+    rig.run_for(0.6)
+    assert rig.fw.gps.fix_ok == is_fix
+    assert bool(rig.imu()[-1][1]["status"] & STATUS_GPS_FIX) == is_fix

@@ -5,7 +5,7 @@ import pytest
 
 from firmware_emu.firmware import PRIORITIES, FirmwareParams
 from firmware_emu.firmware.priorities import THESIS_TABLE_4_2
-from protocol.link import RESET_CAUSES, STATUS_JUST_RESET, STATUS_MOTOR_TIMEOUT
+from protocol.link import RESET_CAUSES, STATUS_JUST_RESET, STATUS_MOTOR_TIMEOUT, encode
 
 from .rig import FCY, T1_CYCLES, Rig, ms
 
@@ -119,3 +119,13 @@ def test_without_a_compass_the_heading_is_invalid_and_nothing_else_suffers():
     # 'A' every 200 ms; no read is tried without a measurement
     assert rig.fw.compass.failures == 1 + 5 and rig.fw.compass.readings == 0
     assert rig.fw.compass.job is None
+
+
+def test_just_reset_is_set_in_the_first_50_packets_after_a_reset_whatever_the_uplink():
+    # docs/protocol.md: tick 1..50 (1 s), not "until the first valid uplink packet"
+    rig = Rig().power_on()
+    rig.send_up(encode("HEARTBEAT", gs_time_ms=1, seq=1), ms(50))
+    rig.run_for(1.2)
+    assert rig.fw.uplink.good == 1
+    flags = {f["tick"]: bool(f["status"] & STATUS_JUST_RESET) for _, f in rig.imu()}
+    assert all(flags[t] for t in range(1, 51)) and not any(flags[t] for t in flags if t > 50)
