@@ -1,11 +1,17 @@
 """Cycle costs of the gondola firmware's C, as MPLAB C30 -O1 would compile it for the dsPIC30F.
 
+These are estimates: the thesis's C is not available, so each constant is the instruction
+sequence its C statements are assumed to compile to (written beside it), counted with the
+dsPIC30F instruction timings (DS70157 programmer's reference): most instructions 1 cycle; taken
+branches, CALL and GOTO 2; RETURN and RETFIE 3; PUSH.D/POP.D 2; a 16/16 or 32/16 divide 18
+(REPEAT #17 + DIV); MUL 1. Software float (not used here) would be 100-200 cycles per operation.
+What is exact is the MCU's part: the interrupt entry (4) and RETFIE (3), which the MCU adds
+itself, and every peripheral's timing (docs/mcu.md).
+
 Each routine yields these at the place the work is done, so a higher-priority interrupt splits
-them where it would split the real code. The estimates (docs/firmware.md "Cycle costs" explains
-each) come from the dsPIC30F instruction timings (DS70157 programmer's reference): most
-instructions 1 cycle; taken branches, CALL and GOTO 2; RETURN and RETFIE 3; PUSH.D/POP.D 2;
-a 16/16 or 32/16 divide 18 (REPEAT #17 + DIV); MUL 1. Software float (not used here) would be
-100-200 cycles per operation. The MCU adds the interrupt entry (4) and RETFIE (3) itself.
+them where it would split the real code. tests/firmware_emu/firmware/test_costs.py pins every
+one through an effect measured on a run (an ISR's service cycles, the configuration time, the
+first packet's latency, the CPU load), each expected figure written out as the sum of these.
 """
 
 # -- ISR frame -----------------------------------------------------------------------------------
@@ -21,8 +27,6 @@ CALL_RETURN = 5           # CALL (2) + RETURN (3)
 # -- common operations ----------------------------------------------------------------------------
 SFR_WRITE = 2             # MOV #lit, W0 ; MOV W0, SFR
 SFR_READ_TEST = 2         # BTSS/BTSC on an SFR bit + the branch
-RAM_INC = 1               # INC f
-RAM_MOVE = 2              # MOV f, W ; MOV W, f
 LOOP_ITER = 3             # DEC/compare + BRA NZ (2)
 FLETCHER_PER_BYTE = 4     # MOV.B [W1++], W0 ; ADD.B W0, W2, W2 ; ADD.B W2, W3, W3 (+1 ZE)
 

@@ -57,6 +57,7 @@ class GpsForwarder:
         self.fix_ok = False
         self.epochs_sent = 0
         self.epochs_dropped = 0
+        self.nav_frames_kept = 0        # instrumentation: NAV frames whose fields were stored
         self.overruns = 0
 
     @property
@@ -100,6 +101,7 @@ class GpsForwarder:
             sol = self.sol = _SOL(buf)
             fix_ok = bool(sol.flags & 1)
             self.fix_ok = fix_ok and sol.gpsFix in FIX_TYPES_WITH_POSITION
+        self.nav_frames_kept += 1
         yield C.UBX_FRAME_STORE
         p, v, s = self.posllh, self.velned, self.sol
         if p is None or v is None or s is None:
