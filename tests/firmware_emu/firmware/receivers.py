@@ -13,32 +13,28 @@ from protocol import ubx
 from protocol.link import LinkParser
 
 
-def firmware_ubx(stream: bytes, receiver: UbxReceiver | None = None, base: int = 0):
-    """(accepted, hunting): the frames the firmware's receiver accepted, and per byte whether
-    it was hunting for a sync just before that byte."""
-    rx = receiver or UbxReceiver()
+def _firmware(stream, rx, base, frame_bytes):
     out, hunting = [], []
     for i, b in enumerate(stream):
         hunting.append(rx.hunting)
         rx.byte(b)
         if rx.ready:
             rx.ready = False
-            raw = rx.frame_bytes()
+            raw = frame_bytes(rx)
             out.append((base + i + 1 - len(raw), raw))
     return out, hunting
+
+
+def firmware_ubx(stream: bytes, receiver: UbxReceiver | None = None, base: int = 0):
+    """(accepted, hunting): the frames the firmware's receiver accepted, and per byte whether
+    it was hunting for a sync just before that byte. `base` is the stream offset of stream[0]
+    (a receiver fed in steps)."""
+    return _firmware(stream, receiver or UbxReceiver(), base, UbxReceiver.frame_bytes)
 
 
 def firmware_uplink(stream: bytes, receiver: CommandReceiver | None = None, base: int = 0):
-    rx = receiver or CommandReceiver()
-    out, hunting = [], []
-    for i, b in enumerate(stream):
-        hunting.append(rx.hunting)
-        rx.byte(b)
-        if rx.ready:
-            rx.ready = False
-            raw = rx.packet_bytes()
-            out.append((base + i + 1 - len(raw), raw))
-    return out, hunting
+    """The same for the firmware's command receiver."""
+    return _firmware(stream, receiver or CommandReceiver(), base, CommandReceiver.packet_bytes)
 
 
 def _chunked(parser, stream, cuts, finish):

@@ -116,13 +116,18 @@ def test_the_cpu_load_of_the_quiet_second_is_the_sum_of_the_pinned_costs(quiet_s
     assert (busy + main) / elapsed == pytest.approx(0.0110, abs=0.0002)   # 1.10 % (main ~0.11 %)
 
 
-def _u1rx_for(packet):
+def _service_for(source, send, settle_s):
+    """(entries, service cycles) of `source` while `send(rig, cycle)` puts bytes on its line."""
     rig = Rig().power_on()
-    rig.run_for(0.1)
+    rig.run_for(settle_s)
     before = snapshot(rig)
-    end = rig.send_up(packet, rig.mcu.now + ms(3))
-    rig.run_until(end + ms(1))
-    return spent(before, snapshot(rig), "U1RX")
+    end = send(rig, rig.mcu.now + ms(1))
+    rig.run_until(end + ms(2))
+    return spent(before, snapshot(rig), source)
+
+
+def _u1rx_for(packet):
+    return _service_for("U1RX", lambda rig, cycle: rig.send_up(packet, cycle), 0.1)
 
 
 def test_u1rx_per_command_pins_the_command_receiver_s_state_costs():
@@ -141,12 +146,7 @@ def test_u1rx_per_command_pins_the_command_receiver_s_state_costs():
 
 
 def _u2rx_for(data):
-    rig = Rig().power_on()
-    rig.run_for(0.05)
-    before = snapshot(rig)
-    end = rig.send_gps_bytes(data, rig.mcu.now + ms(1))
-    rig.run_until(end + ms(2))
-    return spent(before, snapshot(rig), "U2RX")
+    return _service_for("U2RX", lambda rig, cycle: rig.send_gps_bytes(data, cycle), 0.05)
 
 
 def test_u2rx_per_frame_and_per_epoch_pins_the_ubx_receiver_s_state_costs():
