@@ -419,3 +419,15 @@ def test_the_uplink_receiver_syncs_on_the_second_a5_and_counts_the_first_as_a_si
 def test_no_uplink_payload_exceeds_the_command_buffer():
     # the signature selects the length: no byte on the wire can make the C write past its buffer
     assert CMD_BUFFER_BYTES == max(t.layout.size for t in UPLINK.types)
+
+
+def test_an_uplink_false_sync_swallows_the_packet_behind_it_in_the_firmware_not_in_protocol():
+    # "A5 4D" claims a 10-byte MOTORS frame: the firmware takes the HEARTBEAT's first bytes as its
+    # payload and rejects the claim at CK_A, inside the HEARTBEAT (no look-back); protocol/'s
+    # parser rejects it at the stop byte and rescans from the byte after the A5
+    hb = link.encode("HEARTBEAT", gs_time_ms=5000, seq=3)
+    stream = b"\xa5\x4d" + hb
+    rx = CommandReceiver()
+    assert firmware_uplink(stream, rx)[0] == [] and rx.checksum_errors == 1
+    assert protocol_uplink(stream) == [(2, hb)]
+    assert firmware_uplink(stream + hb)[0] == [(2 + len(hb), hb)]     # the next one is found
