@@ -23,7 +23,8 @@ instead takes the body's syntax tree once and compiles a factory whose generator
 the preamble's statements followed by the body's (line numbers kept, so a traceback points into
 the body as written; the body keeps its module's globals). `bind()` runs the factory once per
 firmware: the result is the zero-argument generator function the MCU calls, with `self`, the
-flag-clear function, the source and the extra cycles as closure variables.
+flag-clear function, the source and the extra cycles as closure variables (`self` copied into
+a local at entry, so the body's many `self.` reads cost what a method's do).
 """
 from __future__ import annotations
 
@@ -34,8 +35,9 @@ import textwrap
 from . import costs as C
 
 _FACTORY = """\
-def _make_{name}(self, _isr_clear_flag, _isr_source, _isr_entry_cycles, _isr_extra_cycles):
+def _make_{name}(_isr_part, _isr_clear_flag, _isr_source, _isr_entry_cycles, _isr_extra_cycles):
     def {name}():
+        self = _isr_part
         _isr_clear_flag(_isr_source)
         yield _isr_entry_cycles
         yield _isr_extra_cycles
@@ -92,7 +94,8 @@ class Isr:
                 node.col_offset = node.end_col_offset = 0
         factory = template.body[0]
         generator = factory.body[0]
-        generator.body[:] = [*generator.body[:3 if with_extra else 2], *statements]
+        # `self = _isr_part` first: the body reads `self` as a local, not through the closure cell
+        generator.body[:] = [*generator.body[:4 if with_extra else 3], *statements]
         module = template
         namespace: dict = {}
         exec(compile(module, code.co_filename, "exec"), body.__globals__, namespace)
