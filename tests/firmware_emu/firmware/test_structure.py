@@ -125,3 +125,25 @@ def test_an_unpacker_reads_the_named_fields_at_their_layout_offsets(payload, nam
 def test_an_unpacker_refuses_an_unknown_field():
     with pytest.raises(ValueError, match="no field 'latitude'"):
         payload_unpacker(UBX["NAV-POSLLH"].layout, "latitude")
+
+
+def test_the_firmware_takes_only_data_from_protocol_never_a_parser_or_its_checksum():
+    # issue 14: a framing or checksum mistake in protocol/ must not cancel out end to end
+    import ast
+    import pathlib
+    allowed = {"protocol.link": {"IMU", "GPS", "UPLINK", "RESET_CAUSES", "STATUS_COMPASS_OK",
+                                 "STATUS_GPS_FIX", "STATUS_JUST_RESET", "STATUS_MOTOR_TIMEOUT",
+                                 "STATUS_TICK_OVERRUN", "STATUS_UART_OVERRUN"},
+               "protocol.layout": {"WIRE_TYPES"}, "protocol.ubx_messages": {"BY_NAME"}}
+    folder = pathlib.Path(GondolaFirmware.__module__.replace(".", "/")).parent
+    root = pathlib.Path(__file__).resolve().parents[3]
+    seen = {}
+    for path in sorted((root / folder).glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                assert not any(a.name.startswith("protocol") for a in node.names), path.name
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("protocol"):
+                names = {a.name for a in node.names}
+                assert node.module in allowed and names <= allowed[node.module], (path.name, node.module, names)
+                seen.setdefault(node.module, set()).update(names)
+    assert seen["protocol.link"] >= {"UPLINK", "IMU", "GPS"}
