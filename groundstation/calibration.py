@@ -335,7 +335,7 @@ class WindVaneFilter:
     alpha = 1 - exp(-dt / tau) for samples dt apart (so the result does not depend on the
     sample rate), and returns its direction. `resultant_length` (0..1) says how consistent the
     recent directions were: near 0 the vane has been spinning and the direction means little (the
-    core then holds the vane heading reference: `vane_min_resultant`, groundstation/core/station.py).
+    core then holds the vane heading reference: `vane_min_resultant`, groundstation/core/measurements.py).
     tau = 2 s by default: it removes most of the noise at the 50 Hz IMU rate and adds ~2 s of lag,
     small against the heading loop's 25 s settling design.
     """
@@ -371,19 +371,29 @@ class WindVaneFilter:
         if not (isinstance(t_s, numbers.Real) and math.isfinite(t_s)):
             raise ValueError(f"t_s: expected a finite time in seconds, got {t_s!r}")
         rad = math.radians(direction_deg)
+        self.update_unit(math.cos(rad), math.sin(rad), float(t_s))
+        direction = self.direction_deg
+        assert direction is not None
+        return direction
+
+    def update_unit(self, cos_dir: float, sin_dir: float, t_s: float) -> None:
+        """`update` with the sample as its unit vector and a float time, unchecked: the core's
+        per-packet path (its vectors come from a table of the vane's codes)."""
         if self._t_s is None:
-            self._c, self._s = math.cos(rad), math.sin(rad)
+            self._c, self._s = cos_dir, sin_dir
         else:
             dt_s = t_s - self._t_s
             if dt_s < 0:
                 raise ValueError(f"t_s: samples must not go back in time ({t_s!r} < {self._t_s!r})")
             alpha = -math.expm1(-dt_s / self.time_constant_s)
-            self._c += alpha * (math.cos(rad) - self._c)
-            self._s += alpha * (math.sin(rad) - self._s)
-        self._t_s = float(t_s)
-        direction = self.direction_deg
-        assert direction is not None
-        return direction
+            self._c += alpha * (cos_dir - self._c)
+            self._s += alpha * (sin_dir - self._s)
+        self._t_s = t_s
+
+    @property
+    def state_cs(self) -> tuple[float, float]:
+        """The filtered unit vector's (cos, sin) components (length = resultant_length)."""
+        return self._c, self._s
 
 
 def _clip_unit(x: float) -> float:

@@ -232,6 +232,8 @@ class MotorCommander:
         self.params = params
         self.mode = MotorMode.CONTROLLERS
         self.manual_command = STOP
+        self._mixed_inputs: tuple[float | None, float | None] | None = None
+        self._mixed = STOP
 
     def set_manual(self, motor1_pct: float, motor2_pct: float) -> MotorCommand:
         """Enter manual mode with this command."""
@@ -245,7 +247,12 @@ class MotorCommander:
     def command(self, u1_nm: float | None, u2_n: float | None) -> MotorCommand:
         if self.mode is MotorMode.MANUAL:
             return self.manual_command
-        return mix(0.0 if u1_nm is None else u1_nm, 0.0 if u2_n is None else u2_n, self.params)
+        inputs = (u1_nm, u2_n)
+        if inputs != self._mixed_inputs:   # the core asks at every 10 Hz repeat: mix once
+            self._mixed = mix(0.0 if u1_nm is None else u1_nm, 0.0 if u2_n is None else u2_n,
+                              self.params)
+            self._mixed_inputs = inputs
+        return self._mixed
 
 
 def _yaw_share(fraction: float, params: MixerParameters) -> float:

@@ -13,7 +13,8 @@ Heading reference: depends on the selected heading sensor (4.2.6, 5.1.4):
   reference flight angle"; 4.2.6: "This will allow the heading controller to ... follow the
   wind direction"). "Set Reference Point" records the vane's reading then, which stays the
   reference only until the next vane sample. The core stops updating it while the vane is
-  unsteady (groundstation/core/station.py "Wind vane"), so the reference then holds.
+  unsteady (groundstation/core/measurements.py "Wind vane"), so the reference then holds; it
+  reads the filter's direction when it needs it (`follow_wind_vane`).
 
 The position error is the reference point minus the position, in body axes (eq 4.5); its x
 component feeds the position controller (docs/architecture.md).
@@ -23,6 +24,7 @@ from __future__ import annotations
 import enum
 import math
 import numbers
+from typing import Callable
 
 from groundstation.angles import wrap_deg_360
 from groundstation.control.frames import CameraAlignment
@@ -42,6 +44,15 @@ class ControlReferences:
         self._fixed_heading_deg = (None if heading_reference_deg is None
                                    else _angle("heading_reference_deg", heading_reference_deg))
         self._vane_deg: float | None = None
+        self._vane_provider: Callable[[], float | None] | None = None
+
+    def follow_wind_vane(self, provider: Callable[[], float | None]) -> None:
+        """Read the vane direction from `provider()` whenever it is needed, instead of having it
+        pushed at every sample (`update_wind_vane`): the core's filter, which holds its last
+        steady direction while the vane is unsteady. A provider makes the vane reference a
+        function of the filter alone ("Set Reference Point" on the vane then takes the value
+        the provider gives anyway)."""
+        self._vane_provider = provider
 
     def select_heading_source(self, source: HeadingSource) -> None:
         self.heading_source = _source(source)
@@ -80,12 +91,14 @@ class ControlReferences:
     @property
     def wind_vane_deg(self) -> float | None:
         """The vane direction the WIND_VANE source uses (whatever the source selected now)."""
+        if self._vane_provider is not None:
+            return self._vane_provider()
         return self._vane_deg
 
     def heading_reference_deg(self) -> float | None:
         """The heading the controller should hold now, or None if there is none yet."""
         if self.heading_source is HeadingSource.WIND_VANE:
-            return self._vane_deg
+            return self.wind_vane_deg
         return self._fixed_heading_deg
 
     def position_error_body_m(self, position_cam_m: tuple[float, float], heading_deg: float,

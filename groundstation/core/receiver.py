@@ -1,15 +1,15 @@
-"""One serial port's receiving side: protocol's state machine and the port's packet counters.
+"""A port's packet counters (thesis 4.2.1: "counters of good and faulty packets are shown").
 
-Thesis 4.2.1: one state machine per port; the signature selects the length, then the Fletcher-8
-checksum and the stop byte decide. Counters of good and faulty packets are shown. `feed` returns
-only the packets that passed every check (protocol's `SignatureParser` never hands out anything
-else); faults exist here only as numbers.
+The port's state machine is protocol's `SignatureParser` (groundstation/core/port.py feeds it):
+the signature selects the length, then the Fletcher-8 checksum and the stop byte decide; it
+hands out only the packets that passed every check, so faults exist here only as numbers: the
+parser's statistics, and the packets lost on the way that the packets' own counters reveal.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from protocol.sigframe import Packet, SignatureParser
+from protocol.sigframe import SignatureParser
 
 FAULT_KINDS = ("checksum_errors", "length_errors", "stop_errors", "field_errors", "truncated")
 
@@ -37,50 +37,39 @@ class PortCounters:
                 + self.truncated)
 
 
-class PortReceiver:
-    """Bytes in, checked packets out, counters kept.
+class SequenceCounter:
+    """Packets lost on the way, from the packets' own counters.
 
-    `sequence_fields` maps a packet name to (its counter field, the counter's modulus), e.g.
+    `fields` maps a packet name to (its counter field, the counter's modulus), e.g.
     {"IMU": ("seq", 256)}: a jump in the counter means packets were lost on the way even when
-    every byte that arrived was good (a radio drop-out).
+    every byte that arrived was good (a radio drop-out; a gondola reset's jump counts too).
     """
 
-    def __init__(self, port: str, parser: SignatureParser,
-                 sequence_fields: dict[str, tuple[str, int]] | None = None) -> None:
-        self.port = port
-        self._parser = parser
-        self._sequence_fields = dict(sequence_fields or {})
-        self._last_counter: dict[str, int] = {}
-        self._gaps = 0
-        self._missed = 0
+    def __init__(self, fields: dict[str, tuple[str, int]] | None = None) -> None:
+        self.fields = dict(fields or {})
+        self._last: dict[str, int] = {}
+        self.gaps = 0
+        self.missed = 0
 
-    def feed(self, data: bytes) -> list[Packet]:
-        packets = self._parser.feed(data)
-        if self._sequence_fields:
-            for p in packets:
-                spec = self._sequence_fields.get(p.name)
-                if spec is None:
-                    continue
-                name, modulus = spec
-                value = p.fields[name]
-                last = self._last_counter.get(p.name)
-                if last is not None:
-                    gap = (value - last - 1) % modulus
-                    if gap:
-                        self._gaps += 1
-                        self._missed += gap
-                self._last_counter[p.name] = value
-        return packets
+    def count(self, name: str, fields: dict) -> None:
+        """One packet that the port accepted (call only for names in `fields`)."""
+        field_name, modulus = self.fields[name]
+        value = fields[field_name]
+        last = self._last.get(name)
+        if last is not None:
+            gap = (value - last - 1) % modulus
+            if gap:
+                self.gaps += 1
+                self.missed += gap
+        self._last[name] = value
 
-    @property
-    def last_error(self) -> str | None:
-        return self._parser.last_error
 
-    def counters(self) -> PortCounters:
-        s = self._parser.stats
-        return PortCounters(
-            port=self.port, good=s["frames"], checksum_errors=s["checksum_errors"],
-            length_errors=s["length_errors"], stop_errors=s["stop_errors"],
-            field_errors=s["field_errors"], truncated=s["truncated"], bytes_in=s["bytes_in"],
-            bytes_skipped=s["bytes_skipped"], per_message=s["messages"],
-            sequence_gaps=self._gaps, missed_packets=self._missed)
+def port_counters(port: str, parser: SignatureParser, sequence: SequenceCounter) -> PortCounters:
+    """A port's counters now: its parser's statistics and the sequence counter's tally."""
+    s = parser.stats
+    return PortCounters(
+        port=port, good=s["frames"], checksum_errors=s["checksum_errors"],
+        length_errors=s["length_errors"], stop_errors=s["stop_errors"],
+        field_errors=s["field_errors"], truncated=s["truncated"], bytes_in=s["bytes_in"],
+        bytes_skipped=s["bytes_skipped"], per_message=s["messages"],
+        sequence_gaps=sequence.gaps, missed_packets=sequence.missed)

@@ -9,11 +9,15 @@ import dataclasses
 import enum
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from groundstation.control.mixing import MixerParameters
+from groundstation.core.link_monitor import LinkState
 from groundstation.core.readings import CameraReading, GpsReading, ImuReading
 from groundstation.core.receiver import PortCounters
+
+if TYPE_CHECKING:
+    from groundstation.core.station import GroundStation
 
 
 @dataclass(frozen=True)
@@ -86,6 +90,64 @@ class Snapshot:
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON values: NaN and infinities become None."""
         return _clean(dataclasses.asdict(self))
+
+
+def station_snapshot(gs: "GroundStation") -> Snapshot:
+    """The core's state now, as the UI and the headless status show it."""
+    loop = gs.loop
+    m = gs._measurements
+    radio, camera = gs._radio.link, gs._camera.link
+    sample = loop.last_sample
+    t_us = gs._timeline.now_us
+    command = loop.command(radio.state is LinkState.OK)
+    mixer = gs.config.mixer
+    heading_view = ControllerView(
+        on=loop.heading_on, state=loop.heading_state, design=loop.heading.design.name,
+        sample_period_s=loop.heading.sample_period_s,
+        # the reference in force now (a typed one shows at once, not up to one Ts later);
+        # measurement, error and output are what the controller last acted on
+        reference=loop.references.heading_reference_deg(),
+        measurement=_opt(sample.heading_deg) if sample else None,
+        error=_opt(sample.heading_error_deg) if sample else None,
+        output=loop.u1_nm, saturated=loop.u1_nm is not None and loop.heading.saturated,
+        last_sample_t_s=sample.t_us / 1e6 if sample else None)
+    position_view = ControllerView(
+        on=loop.position_on, state=loop.position_state, design=loop.position.design.name,
+        sample_period_s=loop.position.sample_period_s,
+        reference=_opt(sample.pos_ref_body_m[0]) if sample else None,
+        measurement=_opt(sample.pos_body_m[0]) if sample else None,
+        error=_opt(sample.pos_error_m) if sample else None,
+        output=loop.u2_n, saturated=loop.u2_n is not None and loop.position.saturated,
+        last_sample_t_s=sample.t_us / 1e6 if sample else None)
+    imu = m.imu
+    motors = MotorView(
+        mode="manual" if loop.manual else "controllers",
+        motor1_pct=command.motor1_pct, motor2_pct=command.motor2_pct,
+        motor1_thrust_n=estimated_thrust_n(command.motor1_permille, mixer),
+        motor2_thrust_n=estimated_thrust_n(command.motor2_permille, mixer),
+        motor1_applied_pct=imu.motor1_applied_pct if imu else None,
+        motor2_applied_pct=imu.motor2_applied_pct if imu else None)
+    link = LinkView(
+        radio=radio.state.value, camera=camera.state.value,
+        radio_age_s=radio.age_s(t_us), camera_age_s=camera.age_s(t_us),
+        radio_losses=radio.losses, camera_losses=camera.losses)
+    return Snapshot(
+        t_s=t_us / 1e6, imu=imu, gps=m.gps, camera=m.camera,
+        wind_from_filtered_deg=m.vane.direction_deg,
+        wind_vane_steady=m.vane_steady,
+        radio_counters=gs._radio.counters(), camera_counters=gs._camera.counters(),
+        sent=dict(gs._uplink.sent), link=link, heading=heading_view,
+        position=position_view, motors=motors,
+        heading_source=loop.references.heading_source.value,
+        heading_reference_deg=loop.references.heading_reference_deg(),
+        position_reference_m=loop.references.position_reference_m,
+        camera_x_heading_deg=loop.alignment.camera_x_heading_deg,
+        tether_length_m=m.tether_length_m, logging=gs.logging,
+        events=gs._events.texts())
+
+
+def _opt(value: float) -> float | None:
+    return None if math.isnan(value) else value
 
 
 def estimated_thrust_n(permille: int, mixer: MixerParameters) -> float:

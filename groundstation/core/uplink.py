@@ -3,21 +3,65 @@
 MOTORS carries the current command and its own counter; HEARTBEAT the ground station's clock in
 ms and a counter; RESET_PIC and RESET_COMPASS their magic words (a valid-checksum accident
 cannot reset anything).
+
+Packets are decided (queued, with the instant they were decided at) as the core's time moves
+and handed out by `take()`, the core's tick: repeats decided since the last tick are
+coalesced, only the latest MOTORS and the latest HEARTBEAT go out, so a rarely called tick
+never bursts stale commands; one-shots (resets) all go, in order. A packet's sequence number
+is assigned when it is handed out, so coalescing leaves no gaps.
 """
 from __future__ import annotations
+
+from typing import Any
 
 from protocol import link
 
 from groundstation.control.mixing import MotorCommand
+from groundstation.core.log_sink import LogSink
 
 
 class Uplink:
-    """Encodes uplink packets, keeping each packet type's sequence counter."""
+    """Encodes uplink packets, keeping each packet type's sequence counter, and the queue of
+    packets decided but not yet handed out."""
 
     def __init__(self) -> None:
         self.motors_seq = 0
         self.heartbeat_seq = 0
         self.sent: dict[str, int] = {"MOTORS": 0, "HEARTBEAT": 0, "RESET_PIC": 0, "RESET_COMPASS": 0}
+        # decided but not yet handed out: (t_us, kind, what)
+        self._queue: list[tuple[int, str, Any]] = []
+
+    def queue(self, kind: str, what: Any, t_us: int) -> None:
+        """MOTORS (a MotorCommand), HEARTBEAT (its time in us), or a one-shot's bytes; encoded
+        (and logged) when `take` hands it out."""
+        self._queue.append((t_us, kind, what))
+
+    queue_one_shot = queue
+
+    def take(self, log: LogSink | None) -> bytes:
+        """The bytes to write to the radio now (each packet logged at the instant it was
+        decided)."""
+        pending = self._queue
+        if not pending:
+            return b""
+        self._queue = []
+        last = {kind: i for i, (_, kind, _) in enumerate(pending)}
+        out = bytearray()
+        for i, (t_us, kind, what) in enumerate(pending):
+            if kind == "MOTORS":
+                if last[kind] != i:
+                    continue
+                packet = self.motors(what)
+            elif kind == "HEARTBEAT":
+                if last[kind] != i:
+                    continue
+                packet = self.heartbeat(what)
+            else:
+                packet = what
+            out += packet
+            if log is not None:
+                log.write("radio-up", t_us, packet)
+        return bytes(out)
 
     def motors(self, command: MotorCommand) -> bytes:
         packet = link.encode("MOTORS", motor1_permille=command.motor1_permille,
