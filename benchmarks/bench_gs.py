@@ -48,7 +48,7 @@ def synthetic_streams(seconds: float):
                                             vane_raw=(k * 3) % 1024,
                                             compass_tenths_deg=(3500 + k) % 3600,
                                             anemo_period_ticks=15000, motor1_permille=100,
-                                            motor2_permille=-100, cmd_good=k & 0xFFFF, cmd_bad=0,
+                                            motor2_permille=-100, cmd_good=(k // 5) & 0xFFFF, cmd_bad=0,
                                             gps_good=0, gps_bad=0, reset_cause=1,
                                             uart_overruns=0))
         if k % 12 == 0:
@@ -114,6 +114,8 @@ def run_core(events, log: bool, tick_every: bool = True):
     snap = gs.snapshot()
     good = snap.radio_counters.good + snap.camera_counters.good
     assert snap.radio_counters.faulty == 0 and snap.camera_counters.faulty == 0
+    # the stream is one a gondola could send (10 commands/s acknowledged, as the core sends)
+    assert snap.radio_counters.implausible == 0 and snap.camera_counters.implausible == 0
     return wall, good
 
 

@@ -12,6 +12,10 @@
     link_timeout_s = 1.0           # no valid packet on a port for this long -> that link is lost
     vane_min_resultant = 0.5       # vane source: hold the last reference while the filtered
                                    # vane's resultant length is below this (0 = always follow)
+    vane_stuck_s = 2.0             # a vane code unchanged this long is a stuck vane (0 = never)
+    position_hold_s = 2.0          # the position controller's output held this long after its
+                                   # camera fix was lost, then zero (0 = zero at once)
+    [groundstation.plausibility]   # PlausibilityLimits: the checks on accepted packets
     [groundstation.calibration]    # SensorCalibration overrides (docs/groundstation.md)
     [groundstation.mixer]          # MixerParameters overrides: reverse_efficiency, dead_band_pct,
                                    # dead_band_policy = "zero" | "pass_through" | "compensate",
@@ -34,6 +38,7 @@ from groundstation.calibration import SensorCalibration
 from groundstation.control.heading import HEADING_DESIGNS
 from groundstation.control.mixing import DeadBandPolicy, MixerParameters, PositionForce, Saturation
 from groundstation.control.references import HeadingSource
+from groundstation.plausibility import PlausibilityLimits
 
 SECTION = "groundstation"
 DEFAULT_TETHER_LENGTH_M = 5.0   # the thesis's indoor facility (5.1.5, 5.2.5)
@@ -41,6 +46,15 @@ DEFAULT_LINK_TIMEOUT_S = 1.0    # 50 missed IMU packets; twice the firmware's 50
 # R = 0.5 is a circular spread of sqrt(-2 ln R) = 68 deg (1 sigma) over the filter's last ~tau:
 # a vane that scattered or spun that much gives no wind direction worth turning the airship to
 DEFAULT_VANE_MIN_RESULTANT = 0.5
+# A vane code unchanged for 2 s (100 packets) is a stuck vane (or its wire or converter): the
+# cable noise (3.6 deg rms, 10 codes) moves a working vane's code at nearly every packet, and the
+# longest run of one code in the built-in scenarios (seeds 1, 2) was 5 packets (0.1 s).
+DEFAULT_VANE_STUCK_S = 2.0
+# The position controller holds its output this long after the camera fix is lost: a few lost
+# frames (glare, the LED briefly hidden) keep the thrust the wind needs, while 2 s of open-loop
+# thrust moves the hull little against the loop's slowest time constant (docs/groundstation.md
+# "Faults"); beyond it, without a position, zero thrust (the tether's own equilibrium) is safe.
+DEFAULT_POSITION_HOLD_S = 2.0
 
 
 # [groundstation.mixer] keys that name an enum member by its value
@@ -64,8 +78,11 @@ class GroundStationConfig:
     camera_height_m: float | None = None
     link_timeout_s: float = DEFAULT_LINK_TIMEOUT_S
     vane_min_resultant: float = DEFAULT_VANE_MIN_RESULTANT
+    vane_stuck_s: float = DEFAULT_VANE_STUCK_S
+    position_hold_s: float = DEFAULT_POSITION_HOLD_S
     calibration: SensorCalibration = field(default_factory=SensorCalibration)
     mixer: MixerParameters = field(default_factory=MixerParameters)
+    plausibility: PlausibilityLimits = field(default_factory=PlausibilityLimits)
 
     def __post_init__(self) -> None:
         s = SECTION
@@ -93,6 +110,12 @@ class GroundStationConfig:
         if not 0.0 <= self.vane_min_resultant < 1.0:
             raise ConfigError(f"{s}.vane_min_resultant: expected a resultant length in [0, 1) "
                               f"(0: always follow the vane), got {self.vane_min_resultant!r}")
+        for name in ("vane_stuck_s", "position_hold_s"):
+            value = _finite(f"{s}.{name}", getattr(self, name))
+            if value < 0:
+                raise ConfigError(f"{s}.{name}: expected a time >= 0 s (0: off), got {value!r}")
+        if not isinstance(self.plausibility, PlausibilityLimits):
+            raise ConfigError(f"{s}.plausibility: expected PlausibilityLimits")
         if not isinstance(self.calibration, SensorCalibration):
             raise ConfigError(f"{s}.calibration: expected a SensorCalibration")
         if not isinstance(self.mixer, MixerParameters):
@@ -129,6 +152,11 @@ class GroundStationConfig:
                     raise ConfigError(str(exc)) from None
             elif key == "mixer":
                 value = _mixer(value, name)
+            elif key == "plausibility":
+                try:
+                    value = PlausibilityLimits.from_mapping(value, name)
+                except ValueError as exc:
+                    raise ConfigError(str(exc)) from None
             else:
                 value = _number(name, value)
             kwargs[key] = value
@@ -159,7 +187,7 @@ class GroundStationConfig:
             value = getattr(self, f.name)
             if isinstance(value, HeadingSource):
                 value = value.value
-            elif isinstance(value, (SensorCalibration, MixerParameters)):
+            elif isinstance(value, (SensorCalibration, MixerParameters, PlausibilityLimits)):
                 value = {k: (v.value if isinstance(v, enum.Enum) else v)
                          for k, v in dataclasses.asdict(value).items()}
             elif isinstance(value, tuple):

@@ -68,6 +68,20 @@ class LimitedDifferenceEquation:
         self._e_past = [0.0] * (len(self._gb) - 1)  # e(k-1), e(k-2), ...
         self.saturated = False
 
+    def resume(self, error: float, output: float) -> None:
+        """A bumpless restart after a hold: u(k-i) = output and e(k-j) = error, as if both had
+        stood for as long as the equation remembers. The next step(e) then gives
+        sum(a) output + gain sum(b) e (for e = error): the output it was giving, moved only by
+        the response to the present error, without the difference terms of errors from before
+        the hold (and for an integrator, sum(a) = 1: it carries on from `output`)."""
+        if not (_is_finite_number(error) and _is_finite_number(output)):
+            raise ValueError(f"resume: expected finite numbers, got error={error!r} "
+                             f"output={output!r}")
+        output = min(self.upper, max(self.lower, float(output)))
+        self._u_past = [output] * len(self._a)
+        self._e_past = [float(error)] * (len(self._gb) - 1)
+        self.saturated = False
+
     def step(self, error: float) -> float:
         """One sample: e(k) in, limited u(k) out (and stored as the next u(k-1))."""
         if not _is_finite_number(error):

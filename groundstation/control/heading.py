@@ -89,6 +89,14 @@ class HeadingController:
         self.last_error_deg = None
         self.last_output_nm = 0.0
 
+    def resume(self, reference_deg: float, heading_deg: float, output_nm: float = 0.0) -> None:
+        """After a hold: restart bumplessly from `output_nm` at the present error
+        (`LimitedDifferenceEquation.resume`); the next `step` gives the first output."""
+        for name, value in (("reference_deg", reference_deg), ("heading_deg", heading_deg)):
+            if not (isinstance(value, numbers.Real) and math.isfinite(value)):
+                raise ValueError(f"{name}: expected a finite angle in degrees, got {value!r}")
+        self._filter.resume(wrap_deg_180(reference_deg - heading_deg), output_nm)
+
     def step(self, reference_deg: float, heading_deg: float) -> float:
         """One sample: returns u1 in Nm (> 0 turns the nose clockwise)."""
         for name, value in (("reference_deg", reference_deg), ("heading_deg", heading_deg)):

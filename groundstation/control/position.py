@@ -96,6 +96,11 @@ class PositionController:
         self.last_error_m = None
         self.last_output_n = 0.0
 
+    def resume(self, error_m: float, output_n: float) -> None:
+        """After a hold: restart bumplessly from `output_n` at the present error
+        (`LimitedDifferenceEquation.resume`); the next `step` gives the first output."""
+        self._filter.resume(error_m, output_n)
+
     def step(self, error_m: float) -> float:
         """One sample: body-x position error in m in, u2 in N out (> 0 forward)."""
         if not (isinstance(error_m, numbers.Real) and math.isfinite(error_m)):

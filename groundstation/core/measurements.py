@@ -20,15 +20,25 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from protocol.link import STATUS_GPS_FIX
+from protocol.link import STATUS_COMPASS_OK, STATUS_GPS_FIX
 
 from groundstation.angles import wrap_deg_360
 from groundstation.calibration import Calibration, SensorCalibration
 from groundstation.config import GroundStationConfig
 from groundstation.core.camera_height import taut_tether_height_m
 from groundstation.core.events import EventLog
+from groundstation.core.gondola import GondolaTally
 from groundstation.core.readings import (CameraReading, GpsReading, ImuReading, camera_reading,
                                          gps_reading, imu_reading)
+from groundstation.core.status import status_changes
+from groundstation.core.timeline import us
+
+# why a measurement the controllers need is missing
+COMPASS_FLAGGED = "compass flagged by the gondola (compass_ok = 0)"
+COMPASS_STALE = "no fresh compass reading"
+VANE_STUCK = "wind vane stuck"
+CAMERA_LOST = "tracker lost the airship (valid = 0)"
+CAMERA_STALE = "no fresh camera fix"
 
 _VANE_UNIT: dict[SensorCalibration, tuple[tuple[float, ...], tuple[float, ...]]] = {}
 
@@ -61,10 +71,18 @@ class Measurements:
         self._compass_raw: tuple[int, int] | None = None  # last valid (tenths, arrival us)
         self._compass: tuple[object, Any] = (None, None)  # (its raw, in degrees), when asked
         self.gps_fix = False
+        self.compass_flagged = False      # the latest packet's compass_ok is 0
+        self.status: int | None = None    # the latest packet's status byte
+        self.gondola = GondolaTally()
+        self.imu_track: Any = None        # the radio port's plausibility track for IMU, if any
         # the wind vane: the filter, steadiness, the filter's state at the last steady sample
         self.vane = calibration.wind_vane_filter()
         self._vane_cos, self._vane_sin = vane_unit_vectors(calibration)
         self.vane_steady = True        # the first sample has resultant length 1
+        self._vane_stuck_us = us(config.vane_stuck_s)
+        self._vane_code = -1
+        self._vane_code_since_us = 0
+        self.vane_stuck = False
         self._steady_cs: tuple[float, float] | None = None
         self._steady_cached: tuple[tuple[float, float] | None, float | None] = (None, None)
         # GPS
@@ -82,11 +100,27 @@ class Measurements:
         self._imu_fields = fields
         self._imu_t_us = t_us
         self._imu = None
-        self.gps_fix = bool(fields["status"] & STATUS_GPS_FIX)
+        status = fields["status"]
+        if status != self.status:
+            self._status_changed(status, t_us)
+        track = self.imu_track
+        if self.gondola.on_imu(fields, None if track is None else track.last_verdict):
+            self._events.add(t_us, "gondola_reset", cause=self.gondola.reset_cause,
+                             resets=self.gondola.resets)
         tenths = fields["compass_tenths_deg"]
-        if tenths <= 3599:      # Calibration.compass_heading_deg: 0xFFFF (or > 3599) is invalid
+        if self.compass_flagged:    # the gondola says its compass failed: no reading is valid
+            self._compass_raw = None
+        elif tenths <= 3599:    # Calibration.compass_heading_deg: 0xFFFF (or > 3599) is invalid
             self._compass_raw = (tenths, t_us)
         code = fields["vane_raw"]
+        if code != self._vane_code:
+            self._vane_code = code
+            self._vane_code_since_us = t_us
+            if self.vane_stuck:
+                self._vane_stuck_changed(False, t_us)
+        elif (not self.vane_stuck and self._vane_stuck_us
+              and t_us - self._vane_code_since_us >= self._vane_stuck_us):
+            self._vane_stuck_changed(True, t_us)
         vane = self.vane
         vane.update_unit(self._vane_cos[code], self._vane_sin[code], t_us / 1e6)
         resultant = vane.resultant_length
@@ -99,6 +133,22 @@ class Measurements:
                              **({"holding_deg": round(held, 2)} if held is not None else {}))
         if steady:
             self._steady_cs = vane.state_cs
+
+    def _status_changed(self, status: int, t_us: int) -> None:
+        old, self.status = self.status, status
+        self.gps_fix = bool(status & STATUS_GPS_FIX)
+        self.compass_flagged = not status & STATUS_COMPASS_OK
+        if old is None:
+            return                  # the first packet: the state, not a change
+        for bit, raised in status_changes(old, status):
+            self._events.add(t_us, "gondola_status", fault=bit.fault, bit=bit.name,
+                             state="raised" if raised else "cleared")
+
+    def _vane_stuck_changed(self, stuck: bool, t_us: int) -> None:
+        self.vane_stuck = stuck
+        details = {"code": self._vane_code, "since_s": self._vane_code_since_us / 1e6} if stuck else {}
+        self._events.add(t_us, "wind_vane_stuck", state="stuck" if stuck else "moving",
+                         **details)
 
     def on_gps(self, fields: dict[str, Any], t_us: int) -> None:
         self._gps_fields = fields
@@ -133,10 +183,28 @@ class Measurements:
             return None
         return self.compass[0]  # type: ignore[index]
 
+    def compass_problem(self, t_us: int) -> str | None:
+        """Why `fresh_compass(t_us)` is None (None if it is not)."""
+        if self.compass_flagged:
+            return COMPASS_FLAGGED
+        if self.fresh_compass(t_us) is None:
+            return COMPASS_STALE
+        return None
+
+    def camera_problem(self, t_us: int) -> str | None:
+        """Why `fresh_camera(t_us)` is None (None if it is not)."""
+        track = self._track
+        if track is not None and not track[0]["valid"]:
+            return CAMERA_LOST
+        if self.fresh_camera(t_us) is None:
+            return CAMERA_STALE
+        return None
+
     def fresh_camera(self, t_us: int) -> tuple[float, float] | None:
-        """The last valid camera fix (metres, camera axes) if not older than the link timeout."""
+        """The last valid camera fix (metres, camera axes) if not older than the link timeout
+        and not since overruled: a tracker that says it lost the airship (valid = 0) has no fix."""
         f = self._fix
-        if f is None or t_us - f[1] > self._timeout_us:
+        if f is None or f is not self._track or t_us - f[1] > self._timeout_us:
             return None
         if self._fix_m is None:
             fields, _, tether_m = f
@@ -155,6 +223,16 @@ class Measurements:
             deg = None if cs is None else wrap_deg_360(math.degrees(math.atan2(cs[1], cs[0])))
             self._steady_cached = (cs, deg)
         return deg
+
+    @property
+    def vane_code(self) -> int:
+        """The latest vane code (-1 before any)."""
+        return self._vane_code
+
+    @property
+    def vane_code_since_s(self) -> float:
+        """Since when the vane code has not changed."""
+        return self._vane_code_since_us / 1e6
 
     def vane_deg_if_steady(self) -> float | None:
         """The filtered vane direction if it means something now, else None."""

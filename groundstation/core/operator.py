@@ -40,7 +40,7 @@ class OperatorCommands:
     _ports: tuple[Port, ...]
 
     def _command_time_us(self) -> int:
-        return self._timeline.command_time_us(self.clock.now_s)
+        return self._timeline.command_time_us()
 
     def _command_changed(self) -> None:      # the station's: a MOTORS now
         raise NotImplementedError
@@ -78,8 +78,12 @@ class OperatorCommands:
         m = self._measurements
         compass = m.fresh_compass(t_us)
         fix = m.fresh_camera(t_us)
-        if (self.loop.references.heading_source is HeadingSource.WIND_VANE
-                and m.vane.direction_deg is not None and not m.vane_steady):
+        vane_source = self.loop.references.heading_source is HeadingSource.WIND_VANE
+        if vane_source and m.vane_stuck:
+            raise ValueError("set_reference_point: the wind vane is stuck (its reading has not "
+                             f"moved for {self.config.vane_stuck_s:g} s): its direction is no "
+                             "reference")
+        if (vane_source and m.vane.direction_deg is not None and not m.vane_steady):
             raise ValueError(
                 f"set_reference_point: the wind vane is unsteady (resultant length "
                 f"{m.vane.resultant_length:.2f} < vane_min_resultant "
@@ -191,7 +195,7 @@ class OperatorCommands:
     def note(self, text: str, t_s: float | None = None) -> None:
         """A driver's event for the UI and the log (a port lost, reconnected, ...)."""
         if t_s is not None:
-            t_us = self._timeline.time_us(t_s, self.clock.now_s)
+            t_us = self._timeline.time_us(t_s)
         else:
             t_us = self._command_time_us()
         self._timeline.advance(t_us)

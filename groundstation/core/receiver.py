@@ -8,6 +8,7 @@ parser's statistics, and the packets lost on the way that the packets' own count
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
 
 from protocol.sigframe import SignatureParser
 
@@ -30,6 +31,14 @@ class PortCounters:
     per_message: dict[str, int] = field(default_factory=dict)
     sequence_gaps: int = 0   # times a packet counter did not follow on (loss, or a gondola reset)
     missed_packets: int = 0  # packets the counters say were lost (a reset's jump counts too)
+    # passed the parser but rejected by the plausibility checks (groundstation/plausibility.py),
+    # per check; counted in `good` too (the parser's count), never used
+    implausible_checks: dict[str, int] = field(default_factory=dict)
+    resyncs: int = 0         # packets accepted as a new reference after a rejected one
+
+    @property
+    def implausible(self) -> int:
+        return sum(self.implausible_checks.values())
 
     @property
     def faulty(self) -> int:
@@ -43,33 +52,38 @@ class SequenceCounter:
     `fields` maps a packet name to (its counter field, the counter's modulus), e.g.
     {"IMU": ("seq", 256)}: a jump in the counter means packets were lost on the way even when
     every byte that arrived was good (a radio drop-out; a gondola reset's jump counts too).
+    `counter(name)` is the function to call with each accepted packet of that name.
     """
 
     def __init__(self, fields: dict[str, tuple[str, int]] | None = None) -> None:
         self.fields = dict(fields or {})
-        self._last: dict[str, int] = {}
         self.gaps = 0
         self.missed = 0
 
-    def count(self, name: str, fields: dict) -> None:
-        """One packet that the port accepted (call only for names in `fields`)."""
+    def counter(self, name: str) -> Callable[[Mapping[str, Any]], None]:
         field_name, modulus = self.fields[name]
-        value = fields[field_name]
-        last = self._last.get(name)
-        if last is not None:
-            gap = (value - last - 1) % modulus
-            if gap:
-                self.gaps += 1
-                self.missed += gap
-        self._last[name] = value
+        last: list[int | None] = [None]
+
+        def count(fields: Mapping[str, Any]) -> None:
+            value = fields[field_name]
+            previous, last[0] = last[0], value
+            if previous is not None:
+                gap = (value - previous - 1) % modulus
+                if gap:
+                    self.gaps += 1
+                    self.missed += gap
+        return count
 
 
-def port_counters(port: str, parser: SignatureParser, sequence: SequenceCounter) -> PortCounters:
-    """A port's counters now: its parser's statistics and the sequence counter's tally."""
+def port_counters(port: str, parser: SignatureParser, sequence: SequenceCounter,
+                  implausible: dict[str, int] | None = None, resyncs: int = 0) -> PortCounters:
+    """A port's counters now: its parser's statistics, the sequence counter's tally and the
+    plausibility checks' rejections."""
     s = parser.stats
     return PortCounters(
         port=port, good=s["frames"], checksum_errors=s["checksum_errors"],
         length_errors=s["length_errors"], stop_errors=s["stop_errors"],
         field_errors=s["field_errors"], truncated=s["truncated"], bytes_in=s["bytes_in"],
         bytes_skipped=s["bytes_skipped"], per_message=s["messages"],
-        sequence_gaps=sequence.gaps, missed_packets=sequence.missed)
+        sequence_gaps=sequence.gaps, missed_packets=sequence.missed,
+        implausible_checks=dict(implausible or {}), resyncs=resyncs)

@@ -12,9 +12,11 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from groundstation.control.mixing import MixerParameters
+from groundstation.core.control_loop import HOLDING
 from groundstation.core.link_monitor import LinkState
 from groundstation.core.readings import CameraReading, GpsReading, ImuReading
 from groundstation.core.receiver import PortCounters
+from groundstation.core.status import FAULTS_OF_STATUS
 
 if TYPE_CHECKING:
     from groundstation.core.station import GroundStation
@@ -65,6 +67,22 @@ class LinkView:
 
 
 @dataclass(frozen=True)
+class GondolaView:
+    """The gondola's own counters as the station totals them, across the gondola's resets
+    (the firmware's restart at 0; these do not: groundstation/core/gondola.py)."""
+
+    resets: int                 # resets seen since the station first heard the gondola
+    reset_cause: str | None     # of the latest reset (the IMU packet's reset_cause)
+    cmd_good: int               # uplink packets the gondola accepted
+    cmd_bad: int                # uplink candidates it rejected
+    gps_good: int               # UBX frames it accepted from the receiver
+    gps_bad: int
+    uart_overruns: int
+    uart_overrun_packets: int   # packets with the uart_overrun latch set
+    tick_overrun_packets: int   # packets with the tick_overrun latch set
+
+
+@dataclass(frozen=True)
 class Snapshot:
     t_s: float
     imu: ImuReading | None
@@ -86,6 +104,10 @@ class Snapshot:
     tether_length_m: float
     logging: bool
     events: tuple[str, ...]     # the latest notes, oldest first
+    # every fault in force now: its key -> what the operator reads (docs/faults.md); a
+    # gondola status bit's (status.py), the links', the sensors' and the controllers' holds
+    faults: dict[str, str] = dataclasses.field(default_factory=dict)
+    gondola: GondolaView | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON values: NaN and infinities become None."""
@@ -120,6 +142,7 @@ def station_snapshot(gs: "GroundStation") -> Snapshot:
         output=loop.u2_n, saturated=loop.u2_n is not None and loop.position.saturated,
         last_sample_t_s=sample.t_us / 1e6 if sample else None)
     imu = m.imu
+    tally = m.gondola
     motors = MotorView(
         mode="manual" if loop.manual else "controllers",
         motor1_pct=command.motor1_pct, motor2_pct=command.motor2_pct,
@@ -143,7 +166,42 @@ def station_snapshot(gs: "GroundStation") -> Snapshot:
         position_reference_m=loop.references.position_reference_m,
         camera_x_heading_deg=loop.alignment.camera_x_heading_deg,
         tether_length_m=m.tether_length_m, logging=gs.logging,
-        events=gs._events.texts())
+        events=gs._events.texts(), faults=station_faults(gs, t_us),
+        gondola=GondolaView(resets=tally.resets, reset_cause=tally.reset_cause,
+                            uart_overrun_packets=tally.latched["uart_overrun"],
+                            tick_overrun_packets=tally.latched["tick_overrun"],
+                            **tally.totals))
+
+
+def station_faults(gs: "GroundStation", t_us: int) -> dict[str, str]:
+    """The faults in force at t_us, by key (docs/faults.md has the list)."""
+    m = gs._measurements
+    loop = gs.loop
+    faults: dict[str, str] = {}
+    for key, link in (("radio", gs._radio.link), ("camera_link", gs._camera.link)):
+        if link.state is LinkState.LOST:
+            faults[key] = f"link lost (no valid packet for {link.timeout_us / 1e6:g} s)"
+        elif link.state is LinkState.WAITING:
+            faults[key] = "no valid packet yet"
+    if m.status is not None:
+        for bit in FAULTS_OF_STATUS[m.status]:
+            faults[bit.fault] = bit.text
+    if "compass" not in faults and m.compass_problem(t_us) is not None:
+        faults["compass"] = m.compass_problem(t_us)  # type: ignore[assignment]
+    camera = m.camera_problem(t_us)
+    if camera is not None:
+        faults["camera"] = camera
+    if m.vane_stuck:
+        faults["wind_vane"] = (f"stuck: code {m.vane_code} unchanged since "
+                               f"{m.vane_code_since_s:.2f} s")
+    elif not m.vane_steady:
+        faults["wind_vane"] = (f"unsteady (resultant length {m.vane.resultant_length:.2f}): "
+                               f"the vane reference holds")
+    for key, state in (("heading_control", loop.heading_state),
+                       ("position_control", loop.position_state)):
+        if state.startswith(HOLDING):
+            faults[key] = state
+    return faults
 
 
 def _opt(value: float) -> float | None:

@@ -57,6 +57,8 @@ from groundstation.core.snapshot import Snapshot, station_snapshot
 from groundstation.core.timeline import Timeline, us
 from groundstation.core.uplink import Uplink
 
+CAMERA_LINK_LOST = "camera link lost"
+
 
 class GroundStation(OperatorCommands):
     def __init__(self, config: GroundStationConfig | None = None, clock: Clock | None = None,
@@ -72,27 +74,35 @@ class GroundStation(OperatorCommands):
         self.calibration = Calibration(config.calibration)
         timeout_us = us(config.link_timeout_s)
         self._events = EventLog()
+        limits = config.plausibility
         self._radio = Port("radio", "radio-down", LinkParser("down"), {"IMU": ("seq", 256)},
-                           timeout_us, self._events)
+                           timeout_us, self._events, limits)
         self._camera = Port("camera", "camera", CameraParser(), {"TRACK": ("frame", 65536)},
-                            timeout_us, self._events)
+                            timeout_us, self._events, limits)
         self._ports = (self._radio, self._camera)
         self.loop = ControlLoop(
             heading_ts_s=config.heading_ts_s, tether_length_m=config.tether_length_m,
             heading_source=config.heading_source,
             heading_reference_deg=config.heading_reference_deg,
             position_reference_m=config.position_reference_m, calibration=config.calibration,
-            mixer=config.mixer, heading_on=config.heading_on, position_on=config.position_on)
+            mixer=config.mixer, heading_on=config.heading_on, position_on=config.position_on,
+            position_hold_s=config.position_hold_s)
         self._measurements = m = Measurements(config, self.calibration, timeout_us, self._events)
         self.loop.references.follow_wind_vane(m.steady_vane_deg)
-        self._radio.consumers.update(IMU=m.on_imu, GPS=m.on_gps)
-        self._camera.consumers["TRACK"] = m.on_track
+        self._radio.consume("IMU", m.on_imu)
+        self._radio.consume("GPS", m.on_gps)
+        self._camera.consume("TRACK", m.on_track)
         self._uplink = Uplink()
+        imu_track = self._radio.tracks.get("IMU")
+        if imu_track is not None:
+            imu_track.uplink_sent = self._uplink.sent_since
+            m.imu_track = imu_track
         self._timeline = Timeline(
             us(config.heading_ts_s), (self._radio.link, self._camera.link),
             on_links=self._expire_links, on_control=self._control_instant,
             on_motors=self._motors_instant, on_heartbeat=self._heartbeat_instant,
-            heading_on=self.loop.heading_on, position_on=self.loop.position_on)
+            heading_on=self.loop.heading_on, position_on=self.loop.position_on,
+            clock_now_s=clock.now_s)
         self._log: LogSink | None = None
         if log is not None:
             self.start_logging(log)
@@ -101,14 +111,14 @@ class GroundStation(OperatorCommands):
     def feed_radio(self, data: bytes, t_s: float | None = None) -> None:
         """Bytes received on the radio port (IMU and GPS packets), at t_s."""
         timeline = self._timeline
-        t_us = timeline.enter(t_s, self.clock.now_s)
+        t_us = timeline.enter(t_s)
         if self._radio.feed(data, t_us):
             timeline.wake_us = 0        # a link deadline appeared: look again
 
     def feed_camera(self, data: bytes, t_s: float | None = None) -> None:
         """Bytes received on the camera tracker's port (TRACK packets), at t_s."""
         timeline = self._timeline
-        t_us = timeline.enter(t_s, self.clock.now_s)
+        t_us = timeline.enter(t_s)
         if self._camera.feed(data, t_us):
             timeline.wake_us = 0
 
@@ -119,15 +129,23 @@ class GroundStation(OperatorCommands):
         latest MOTORS and the latest HEARTBEAT go out, so a rarely called tick never bursts
         stale commands; one-shot commands (resets) are all sent, in order.
         """
-        self._timeline.enter(t_s, self.clock.now_s)
+        self._timeline.enter(t_s)
         return self._uplink.take(self._log)
 
     def add_packet_listener(self, listener: Callable[[str, Packet, float], None]) -> None:
-        """`listener(port, packet, t_s)` for every packet the receivers deliver ("radio" or
-        "camera"), before the core uses it: what a test rig audits (were any of the packets
-        that reached the controllers corrupt?). Delivered packets only; faults stay counters."""
+        """`listener(port, packet, t_s)` for every packet the core accepts ("radio" or
+        "camera"), before it uses it: what a test rig audits (were any of the packets that
+        reached the controllers corrupt?). Accepted packets only: the parser's faults stay
+        counters, and so do the packets the plausibility checks reject (see
+        `add_rejected_listener`)."""
         for port in self._ports:
             port.listeners.append(listener)
+
+    def add_rejected_listener(self, listener: Callable[[str, Packet, float, str], None]) -> None:
+        """`listener(port, packet, t_s, check)` for every packet that passed the parser but
+        failed a plausibility check (`check` names it), which the core does not use."""
+        for port in self._ports:
+            port.rejected_listeners.append(listener)
 
     def next_deadline_s(self) -> float | None:
         """The next instant at which tick() has something to do (None before the first call)."""
@@ -164,9 +182,13 @@ class GroundStation(OperatorCommands):
 
     def _control_instant(self, t_us: int, heading_due: bool, position_due: bool) -> None:
         m = self._measurements
-        inputs = ControlInputs(link_ok=self._radio.link.state is LinkState.OK,
-                               compass_deg=m.fresh_compass(t_us), camera_m=m.fresh_camera(t_us),
-                               gps_fix=m.gps_fix)
+        compass, camera = m.fresh_compass(t_us), m.fresh_camera(t_us)
+        inputs = ControlInputs(
+            link_ok=self._radio.link.state is LinkState.OK, compass_deg=compass,
+            camera_m=camera, gps_fix=m.gps_fix,
+            compass_problem=None if compass is not None else m.compass_problem(t_us),
+            camera_problem=None if camera is not None else self._camera_problem(t_us),
+            vane_stuck=m.vane_stuck)
         sample = self.loop.sample(t_us, inputs, heading_due, position_due)
         if self._log is not None:
             self._log.control(t_us, sample.record_fields())
@@ -178,6 +200,11 @@ class GroundStation(OperatorCommands):
         self._uplink.queue("HEARTBEAT", t_us, t_us)
 
     # == internals ==========================================================================
+    def _camera_problem(self, t_us: int) -> str | None:
+        if self._camera.link.state is LinkState.LOST:
+            return CAMERA_LINK_LOST
+        return self._measurements.camera_problem(t_us)
+
     def _command_changed(self) -> None:
         """Send the new command at once, not at the next 10 Hz repeat."""
         self._uplink.queue("MOTORS", self.motor_command, self._timeline.now_us)

@@ -25,6 +25,7 @@ MOTOR_PERIOD_US = 100_000        # MOTORS repeated at 10 Hz (docs/architecture.m
 HEARTBEAT_PERIOD_US = 1_000_000  # at least 1 Hz
 POSITION_PERIOD_US = 1_000_000   # 5.2.2: Ts = 1.0 s
 
+_INF = math.inf
 # kinds of instant, in the order they are handled when they fall together
 LINK, CONTROL, MOTORS, HEARTBEAT = 0, 1, 2, 3
 
@@ -45,8 +46,10 @@ class Timeline:
                  on_links: Callable[[int], None],
                  on_control: Callable[[int, bool, bool], None],
                  on_motors: Callable[[int], None], on_heartbeat: Callable[[int], None],
-                 heading_on: bool, position_on: bool) -> None:
+                 heading_on: bool, position_on: bool,
+                 clock_now_s: Callable[[], float]) -> None:
         self.heading_ts_us = heading_ts_us
+        self._clock_now_s = clock_now_s
         self._monitors = tuple(monitors)
         self._on_links = on_links
         self._on_control = on_control
@@ -63,10 +66,10 @@ class Timeline:
         self.position: PeriodicSchedule | None = None
 
     # -- time in ------------------------------------------------------------------------------
-    def time_us(self, t_s: float | None, clock_now_s: Callable[[], float]) -> int:
+    def time_us(self, t_s: float | None) -> int:
         """A call's time in us: t_s, or the clock's now; ValueError if invalid or backwards."""
         if t_s is None:
-            t_s = clock_now_s()
+            t_s = self._clock_now_s()
         if t_s.__class__ is float and 0.0 <= t_s < math.inf:     # the common case, cheaply
             t_us = int(round(t_s * 1e6))
             if t_us < self.now_us and self.origin_us is not None:
@@ -82,29 +85,29 @@ class Timeline:
             raise ValueError(f"t_s: time ran backwards ({t_s!r} s after {self.now_us / 1e6!r} s)")
         return t_us
 
-    def enter(self, t_s: float | None, clock_now_s: Callable[[], float]) -> int:
+    def enter(self, t_s: float | None) -> int:
         """A feed's or tick's time: checked as `time_us` does, then advanced to; returned."""
-        if t_s.__class__ is float and 0.0 <= t_s < math.inf and self.origin_us is not None:
+        if t_s.__class__ is float and 0.0 <= t_s < _INF and self.origin_us is not None:
             t_us = round(t_s * 1e6)         # the common case of time_us, without the call
             if t_us < self.now_us:
                 raise ValueError(f"t_s: time ran backwards ({t_s!r} s after "
                                  f"{self.now_us / 1e6!r} s)")
         else:
-            t_us = self.time_us(t_s, clock_now_s)
+            t_us = self.time_us(t_s)
         if t_us < self.wake_us:             # the common case of advance: nothing due
             self.now_us = t_us
         else:
             self.advance(t_us)
         return t_us
 
-    def command_time_us(self, clock_now_s: Callable[[], float]) -> int:
+    def command_time_us(self) -> int:
         """An operator command's time: the clock's now, or the latest time fed if that is later
         (a bench may feed exact arrival times ahead of a coarser clock); advanced to."""
-        t_s = clock_now_s()
+        t_s = self._clock_now_s()
         if self.origin_us is not None:
             t_us = max(us(t_s), self.now_us)
         else:
-            t_us = self.time_us(t_s, clock_now_s)
+            t_us = self.time_us(t_s)
         self.advance(t_us)
         return t_us
 

@@ -12,6 +12,7 @@ is assigned when it is handed out, so coalescing leaves no gaps.
 """
 from __future__ import annotations
 
+import bisect
 from typing import Any
 
 from protocol import link
@@ -30,6 +31,20 @@ class Uplink:
         self.sent: dict[str, int] = {"MOTORS": 0, "HEARTBEAT": 0, "RESET_PIC": 0, "RESET_COMPASS": 0}
         # decided but not yet handed out: (t_us, kind, what)
         self._queue: list[tuple[int, str, Any]] = []
+        # what was handed out, for the plausibility of the gondola's counters: per take(), the
+        # last packet's instant and the totals of packets and bytes up to it (the last minute)
+        self._times: list[int] = []
+        self._totals: list[tuple[int, int]] = []
+        self.packets_out = 0
+        self.bytes_out = 0
+
+    def sent_since(self, t0_us: int) -> tuple[int, int]:
+        """(packets, bytes) handed out after t0_us (everything, if the record starts later)."""
+        i = bisect.bisect_right(self._times, t0_us)
+        if i == 0:
+            return self.packets_out, self.bytes_out
+        packets, nbytes = self._totals[i - 1]
+        return self.packets_out - packets, self.bytes_out - nbytes
 
     def queue(self, kind: str, what: Any, t_us: int) -> None:
         """MOTORS (a MotorCommand), HEARTBEAT (its time in us), or a one-shot's bytes; encoded
@@ -59,8 +74,16 @@ class Uplink:
             else:
                 packet = what
             out += packet
+            self.packets_out += 1
             if log is not None:
                 log.write("radio-up", t_us, packet)
+        self.bytes_out += len(out)
+        times = self._times
+        times.append(pending[-1][0])
+        self._totals.append((self.packets_out, self.bytes_out))
+        if times[0] < times[-1] - 60_000_000 and len(times) > 64:
+            keep = bisect.bisect_left(times, times[-1] - 60_000_000) - 1
+            del times[:keep], self._totals[:keep]
         return bytes(out)
 
     def motors(self, command: MotorCommand) -> bytes:

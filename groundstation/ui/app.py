@@ -1,6 +1,7 @@
 """The terminal UI (textual): the thesis's ground-station GUI (fig 4.5, 4.7-4.10) in a terminal.
 
-Blocks, as in the thesis: Sensors (calibrated values with each port's packet counters),
+Blocks, as in the thesis: Sensors (calibrated values with each port's packet counters, and the
+gondola's own counters totalled across its resets), Faults (every fault in force: rig addition),
 Control Manager (each controller on/off, red/green; heading source; Set Reference Point; Align
 with camera x-axis), Controller's Data, Motor Thrust (with manual motor control), Files (start
 and stop logging, convert a log to CSV) and the reset buttons. The live loop runs on a textual
@@ -33,10 +34,15 @@ def sensors_text(s: Snapshot) -> str:
     rc, cc = s.radio_counters, s.camera_counters
     lines = [f"radio  [{s.link.radio}]  good {rc.good}  faulty {rc.faulty} "
              f"(checksum {rc.checksum_errors}, stop {rc.stop_errors}, length {rc.length_errors}, "
-             f"field {rc.field_errors})  missed {rc.missed_packets}",
+             f"field {rc.field_errors})  implausible {rc.implausible}  missed {rc.missed_packets}",
              f"camera [{s.link.camera}]  good {cc.good}  faulty {cc.faulty} "
              f"(checksum {cc.checksum_errors}, stop {cc.stop_errors}, length {cc.length_errors}, "
-             f"field {cc.field_errors})  missed {cc.missed_packets}"]
+             f"field {cc.field_errors})  implausible {cc.implausible}  missed {cc.missed_packets}"]
+    g = s.gondola
+    if g is not None:
+        lines.append(f"gondola (totals across {g.resets} reset(s), last cause {g.reset_cause}): "
+                     f"commands good {g.cmd_good} bad {g.cmd_bad}  GPS frames good {g.gps_good} "
+                     f"bad {g.gps_bad}  overruns {g.uart_overruns}")
     if imu is not None:
         lines += [
             f"compass {_f(imu.compass_deg, '.1f', 'deg')}   yaw rate {_f(imu.yaw_rate_dps, '.2f', 'deg/s')}"
@@ -59,6 +65,13 @@ def sensors_text(s: Snapshot) -> str:
     return "\n".join(lines)
 
 
+def faults_text(s: Snapshot) -> str:
+    """Every fault in force, one per line (the snapshot's `faults`; docs/faults.md)."""
+    if not s.faults:
+        return "no faults"
+    return "\n".join(f"{key}: {text}" for key, text in s.faults.items())
+
+
 def controller_text(name: str, c: ControllerView, ref_unit: str, out_unit: str) -> str:
     return (f"{name}: {c.state}  [{c.design}]\n"
             f"  ref {_f(c.reference, '.2f', ref_unit)}  meas {_f(c.measurement, '.2f', ref_unit)}"
@@ -78,7 +91,8 @@ class GroundStationApp(App):
     #motors { width: 30; height: 3; }
     /* fixed heights: the layout must not jump when a text grows a line (a moving button is
        a button the operator misses) */
-    #sensors { height: 7; }
+    #sensors { height: 8; }
+    #faults { height: 5; }
     #controllers { height: 5; }
     #events { height: 7; }
     """
@@ -127,6 +141,9 @@ class GroundStationApp(App):
                     yield Input(placeholder="log to convert", id="csv-log")
                     yield Input(placeholder="CSV folder", id="csv-dir", value="csv")
                     yield Button("Convert", id="csv-convert")
+            with Vertical(classes="block"):
+                yield Label("[b]Faults[/b]")
+                yield Static(id="faults")
             yield Static(id="events", classes="block")
         yield Footer()
 
@@ -148,6 +165,7 @@ class GroundStationApp(App):
 
     def _draw(self, s: Snapshot) -> None:
         self.query_one("#sensors", Static).update(sensors_text(s))
+        self.query_one("#faults", Static).update(faults_text(s))
         self.query_one("#controllers", Static).update(
             controller_text("Heading", s.heading, "deg", "N m") + "\n"
             + controller_text("Position", s.position, "m", "N")

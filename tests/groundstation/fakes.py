@@ -28,7 +28,11 @@ GPS_DEFAULTS = dict(itow_ms=0, lat_1e7deg=-339328000, lon_1e7deg=188644000, hmsl
                     hacc_mm=4000, vel_n_cms=0, vel_e_cms=0, vel_d_cms=0, fix_type=3, num_sv=7)
 
 
-def imu_packet(**fields) -> bytes:
+def imu_packet(n: int | None = None, **fields) -> bytes:
+    """An IMU packet; `n` = the gondola's n-th packet since its reset: seq = n mod 256 and
+    tick = n + 1, as the firmware counts them (what the plausibility checks expect)."""
+    if n is not None:
+        fields = {"seq": n & 0xFF, "tick": (n + 1) & 0xFFFF, **fields}
     return link.encode("IMU", {**IMU_DEFAULTS, **fields})
 
 
@@ -36,7 +40,10 @@ def gps_packet(**fields) -> bytes:
     return link.encode("GPS", {**GPS_DEFAULTS, **fields})
 
 
-def track_packet(**fields) -> bytes:
+def track_packet(n: int | None = None, **fields) -> bytes:
+    """A TRACK packet; `n` = the tracker's n-th frame: frame = n, time_ms = 20 n."""
+    if n is not None:
+        fields = {"frame": n & 0xFFFF, "time_ms": (20 * n) & 0xFFFF_FFFF, **fields}
     return camera_proto.encode({**TRACK_DEFAULTS, **fields})
 
 

@@ -18,7 +18,7 @@ from tests.groundstation.fakes import imu_packet, track_packet
 def _live(rig, t0=0.0, t1=0.2, compass=900, vane=0):
     k = int(round(t0 / 0.02))
     while k * 0.02 <= t1 + 1e-9:
-        rig.radio(imu_packet(seq=k & 0xFF, compass_tenths_deg=compass, vane_raw=vane), k * 0.02)
+        rig.radio(imu_packet(n=k, compass_tenths_deg=compass, vane_raw=vane), k * 0.02)
         k += 1
 
 
@@ -112,7 +112,7 @@ def _spin(rig, t0, t1, seen):
     """A gust spinning the vane (thesis 6.1) from t0 to t1; the snapshot after each packet."""
     k = int(round(t0 / 0.02))
     while k * 0.02 <= t1 + 1e-9:
-        rig.radio(imu_packet(seq=k & 0xFF, compass_tenths_deg=900,
+        rig.radio(imu_packet(n=k, compass_tenths_deg=900,
                              vane_raw=(k * SPIN_CODE_STEP) % 1024), k * 0.02)
         seen.append(rig.gs.snapshot())
         k += 1
@@ -220,8 +220,8 @@ def test_align_with_camera_x_axis_stores_the_compass_and_rotates_the_position_er
     assert rig.gs.snapshot().camera_x_heading_deg == 90.0
     for k in range(11, 70):
         t = k * 0.02
-        rig.radio(imu_packet(seq=k, compass_tenths_deg=900), t)
-        rig.camera(track_packet(frame=k, x_px=400, y_px=500), t)   # behind the centre along x
+        rig.radio(imu_packet(n=k, compass_tenths_deg=900), t)
+        rig.camera(track_packet(n=k, x_px=400, y_px=500), t)   # behind the centre along x
         rig.tick(t)
     r = rig.control_records()[-1]
     x_cam = rig.gs.snapshot().camera.x_m

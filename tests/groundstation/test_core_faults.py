@@ -26,7 +26,7 @@ def _compass(k: int) -> int:
 
 
 def _packets():
-    return [imu_packet(seq=k & 0xFF, compass_tenths_deg=_compass(k)) for k in range(N_PACKETS)]
+    return [imu_packet(n=k, compass_tenths_deg=_compass(k)) for k in range(N_PACKETS)]
 
 
 def _run(chunks_by_packet):

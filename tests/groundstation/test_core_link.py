@@ -11,7 +11,7 @@ from tests.groundstation.fakes import imu_packet, track_packet
 def _imu(rig, t0, t1, compass=3500):
     k = int(round(t0 / 0.02))
     while k * 0.02 <= t1 + 1e-9:
-        rig.radio(imu_packet(seq=k & 0xFF, compass_tenths_deg=compass), k * 0.02)
+        rig.radio(imu_packet(n=k, compass_tenths_deg=compass), k * 0.02)
         rig.tick(k * 0.02)
         k += 1
 
@@ -85,30 +85,36 @@ def test_a_manual_command_falls_to_stop_on_loss_and_stays_stopped():
     assert rig.gs.motor_command.motor1_permille == 0  # the operator must command again
 
 
-def test_without_a_fresh_camera_fix_the_position_controller_waits():
+def test_without_a_fresh_camera_fix_the_position_controller_holds_then_stops_its_thrust():
+    # the camera goes silent at 1.0 s: its last fix is fresh until 2.0 s (link_timeout_s), then
+    # the controller holds (not stepped) its last output for position_hold_s (2 s), then zero
     rig = Rig(position_on=True)
-    for k in range(100):
+    for k in range(250):
         t = k * 0.02
-        rig.radio(imu_packet(seq=k & 0xFF, compass_tenths_deg=0), t)
+        rig.radio(imu_packet(n=k, compass_tenths_deg=0), t)
         if t < 1.0:
-            rig.camera(track_packet(frame=k, x_px=400), t)   # 100 px behind the centre
+            rig.camera(track_packet(n=k, x_px=400), t)   # 100 px behind the centre
         rig.tick(t)
-    rig.tick(2.5)
+    rig.tick(5.0)
     records = rig.control_records()
     running = [r for r in records if 0.0 < r["t_s"] < 2.0]
-    waiting = [r for r in records if r["t_s"] >= 2.0]
+    held = [r for r in records if 2.0 <= r["t_s"] < 4.0]
+    off = [r for r in records if r["t_s"] >= 4.0]
     assert running and all(r["u2_n"] != 0.0 for r in running)
-    assert waiting and all(r["u2_n"] == 0.0 and not (r["flags"] >> 3) & 1 for r in waiting)
+    last_running = running[-1]["u2_n"]
+    assert held and all(r["u2_n"] == last_running and not (r["flags"] >> 3) & 1 for r in held)
+    assert off and all(r["u2_n"] == 0.0 for r in off)
     snap = rig.gs.snapshot()
-    assert snap.link.camera == "lost" and snap.position.state == "waiting: no camera fix"
+    assert snap.link.camera == "lost"
+    assert snap.position.state == "holding: camera link lost, thrust off"
 
 
 def test_a_camera_that_lost_the_airship_gives_no_fix():
     rig = Rig(position_on=True)
     for k in range(60):
         t = k * 0.02
-        rig.radio(imu_packet(seq=k, compass_tenths_deg=0), t)
-        rig.camera(track_packet(frame=k, x_px=400, valid=0), t)
+        rig.radio(imu_packet(n=k, compass_tenths_deg=0), t)
+        rig.camera(track_packet(n=k, x_px=400, valid=0), t)
         rig.tick(t)
     assert rig.gs.snapshot().position.state == "waiting: no camera fix"
     assert rig.gs.snapshot().link.camera == "ok"     # the tracker talks; it just sees nothing

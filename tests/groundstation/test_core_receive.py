@@ -59,7 +59,7 @@ def test_a_fixed_camera_height_overrides_the_tether_model():
 
 @given(st.lists(st.integers(1, 60), min_size=1, max_size=40))
 def test_any_chunking_gives_the_same_readings(cuts):
-    stream = b"".join(imu_packet(seq=k, compass_tenths_deg=10 * k) for k in range(8))
+    stream = b"".join(imu_packet(n=k, compass_tenths_deg=10 * k) for k in range(8))
     stream += gps_packet()
     rig = Rig()
     pos, t, seen = 0, 0.0, []
@@ -101,8 +101,8 @@ def test_each_kind_of_fault_has_its_counter():
 
 def test_sequence_gaps_count_packets_lost_on_the_way():
     rig = Rig()
-    for i, seq in enumerate((250, 251, 252, 255, 0, 3)):    # 253, 254 and 1, 2 lost; wraps at 255
-        rig.radio(imu_packet(seq=seq), 0.02 * (i + 1))
+    for i, n in enumerate((250, 251, 252, 255, 256, 259)):  # 253, 254 and 1, 2 lost; wraps at 255
+        rig.radio(imu_packet(n=n), 0.02 * (n - 249))
     c = rig.gs.snapshot().radio_counters
     assert c.sequence_gaps == 2 and c.missed_packets == 4 and c.faulty == 0
 
@@ -120,11 +120,12 @@ def test_a_gps_packet_without_a_fix_has_no_position():
     # before its first fix the receiver sends lat = lon = 0 (fix_type 0): calibrated, that would
     # put the airship thousands of km from the anchor in every plot; it must be "not available"
     rig = Rig()
-    rig.radio(gps_packet(lat_1e7deg=0, lon_1e7deg=0, hmsl_mm=0, fix_type=0), 0.1)
+    rig.radio(gps_packet(itow_ms=100, lat_1e7deg=0, lon_1e7deg=0, hmsl_mm=0, fix_type=0), 0.1)
     gps = rig.gs.snapshot().gps
     assert gps.fix_type == 0
     assert all(math.isnan(v) for v in (gps.north_m, gps.east_m, gps.down_m, gps.lat_deg,
                                        gps.vel_north_mps, gps.vel_east_mps, gps.vel_down_mps))
     for fix_type in (2, 3, 4):                      # 2D, 3D, GPS + dead reckoning
-        rig.radio(gps_packet(lat_1e7deg=-339327000, fix_type=fix_type), 0.2 * fix_type)
+        rig.radio(gps_packet(itow_ms=200 * fix_type, lat_1e7deg=-339327000, fix_type=fix_type),
+                  0.2 * fix_type)
         assert math.isfinite(rig.gs.snapshot().gps.north_m)

@@ -17,7 +17,7 @@ def _fly(rig: Rig, seconds: float, tick_times, compass_of=lambda k: 3500, imu_of
     events += [(t, 1, None) for t in tick_times]
     for t, kind, k in sorted(events):
         if kind == 0:
-            rig.radio(imu_packet(seq=k & 0xFF, compass_tenths_deg=compass_of(k)), t)
+            rig.radio(imu_packet(n=k, compass_tenths_deg=compass_of(k)), t)
         else:
             rig.tick(t)
 
@@ -77,12 +77,12 @@ def test_motors_repeat_at_10_hz_and_heartbeat_at_1_hz_whatever_the_ts():
 
 def test_a_late_tick_sends_one_motors_not_a_burst_but_every_sample_still_steps():
     rig = Rig(heading_on=True, heading_reference_deg=0.0)
-    rig.radio(imu_packet(compass_tenths_deg=3500), 0.0)
+    rig.radio(imu_packet(n=0, compass_tenths_deg=3500), 0.0)
     rig.tick(0.0)
     first = len(rig.uplink())
     # keep the link up with packets, but tick only once after 0.9 s
     for k in range(1, 45):
-        rig.radio(imu_packet(seq=k, compass_tenths_deg=3500), k * 0.02)
+        rig.radio(imu_packet(n=k, compass_tenths_deg=3500), k * 0.02)
     rig.tick(0.9)
     new = rig.uplink()[first:]
     assert [p.name for p in new].count("MOTORS") == 1

@@ -34,7 +34,8 @@ def _flight(tmp_path, seconds=4.0, tether_m=10.0):
     sent = {"IMU": [], "GPS": [], "TRACK": []}
     for k in range(int(seconds / 0.02)):
         t = k * 0.02
-        imu = dict(seq=k & 0xFF, compass_tenths_deg=(3550 + k) % 3600, gyro_raw=500 + k % 40,
+        imu = dict(seq=k & 0xFF, tick=k + 1, compass_tenths_deg=(3550 + k) % 3600,
+                   gyro_raw=500 + k % 30,
                    accel_x_raw=500 + k % 30, vane_raw=k % 1024, anemo_period_ticks=12000 + k,
                    motor1_permille=(k * 7) % 2001 - 1000)
         rig.radio(imu_packet(**imu), t)
@@ -44,7 +45,7 @@ def _flight(tmp_path, seconds=4.0, tether_m=10.0):
         rig.camera(track_packet(**track), t + 0.005)
         sent["TRACK"].append((t + 0.005, track))
         if k % 25 == 12:
-            gps = dict(itow_ms=1000 * k, lat_1e7deg=-339328000 + k, hmsl_mm=100000 + 10 * k,
+            gps = dict(itow_ms=20 * k, lat_1e7deg=-339328000 + k, hmsl_mm=100000 + 10 * k,
                        vel_e_cms=k)
             rig.radio(gps_packet(**gps), t + 0.01)
             sent["GPS"].append((t + 0.01, gps))
