@@ -173,6 +173,9 @@ class GroundStationConfig:
             raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+        except UnicodeDecodeError as exc:     # tomllib reads UTF-8 only
+            raise ConfigError(f"{path}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at "
+                              f"offset {exc.start}): a TOML file is expected") from None
         if SECTION not in document:
             raise ConfigError(f"{path}: no [{SECTION}] table")
         return cls.from_mapping(document[SECTION])

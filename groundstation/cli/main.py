@@ -12,6 +12,7 @@ PORT is anything pyserial opens: a pty path (`airship-emu serve` prints them), `
 from __future__ import annotations
 
 import argparse
+import io
 import signal
 import sys
 
@@ -20,14 +21,37 @@ from groundstation.config import ConfigError, GroundStationConfig, parse_heading
 EXIT_USAGE = 2
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (`airship-gs: ...`) and exit 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_USAGE, f"{self.prog}: {message} (see --help)\n")
+
+
+def _baud(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of bits per second, "
+                                         f"got {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number of bits per second, "
+                                         f"got {value}")
+    return value
+
+
 def _run_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
+    ap = _Parser(
         prog="airship-gs", description="The airship's ground station (thesis 4.2), live.",
-        epilog="Also: 'airship-gs export LOG --csv DIR' and 'airship-gs plot LOG --out DIR'.")
+        epilog="Also: 'airship-gs export LOG --csv DIR' and 'airship-gs plot LOG --out DIR'. "
+               "A port that cannot be opened yet (a missing device path, a socket with no "
+               "server) is retried every second; settings that can never work (an unknown "
+               "URL scheme, a baud rate <= 0) are refused at once, exit 2.")
     ap.add_argument("--radio", required=True, metavar="PORT",
-                    help="the radio's serial port or pyserial URL")
+                    help="the radio's serial port or pyserial URL (retried every second until "
+                         "it opens)")
     ap.add_argument("--camera", metavar="PORT", help="the camera tracker's serial port or URL")
-    ap.add_argument("--baud", type=int, default=115200, help="both ports' baud rate (115200)")
+    ap.add_argument("--baud", type=_baud, default=115200, help="both ports' baud rate (115200)")
     ap.add_argument("--log", metavar="FILE", help="log every packet and controller sample")
     ap.add_argument("--config", metavar="FILE",
                     help="a TOML file with a [groundstation] table (a scenario file will do)")
@@ -70,7 +94,20 @@ def _config(args: argparse.Namespace) -> GroundStationConfig:
         raise ConfigError(message) from None
 
 
+def _not_text(data: bytes) -> str | None:
+    """Why `data` is not a UTF-8 text file (None if it is)."""
+    nul = data.find(b"\0")
+    if nul >= 0:
+        return f"not a text file (a NUL byte at offset {nul})"
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        return f"not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})"
+    return None
+
+
 def run(argv: list[str]) -> int:
+    from groundstation.links.serial_link import SerialLink
     args = _run_parser().parse_args(argv)
     try:
         config = _config(args)
@@ -81,16 +118,28 @@ def run(argv: list[str]) -> int:
     from groundstation.cli.headless import HeadlessRunner, LineSource, ListSource
     from groundstation.cli.script import ScriptError, parse_script
 
+    for option, url in (("--radio", args.radio), ("--camera", args.camera)):
+        problem = None if url is None else SerialLink.url_problem(url, args.baud)
+        if problem is not None:
+            print(f"airship-gs: {option} {url}: {problem}", file=sys.stderr)
+            return EXIT_USAGE
+
     source = None
     if args.headless:
         if args.script and args.script != "-":
             try:
-                with open(args.script, encoding="utf-8") as f:
-                    source = ListSource(parse_script(f, args.script))
+                with open(args.script, "rb") as f:
+                    text = f.read()
             except OSError as exc:
                 print(f"airship-gs: cannot read script {args.script}: {exc.strerror}",
                       file=sys.stderr)
                 return EXIT_USAGE
+            problem = _not_text(text)
+            if problem is not None:
+                print(f"airship-gs: --script {args.script}: {problem}", file=sys.stderr)
+                return EXIT_USAGE
+            try:
+                source = ListSource(parse_script(io.StringIO(text.decode("utf-8")), args.script))
             except ScriptError as exc:
                 print(f"airship-gs: {exc}", file=sys.stderr)
                 return EXIT_USAGE
@@ -101,7 +150,6 @@ def run(argv: list[str]) -> int:
     from groundstation.clock import WallClock
     from groundstation.core.station import GroundStation
     from groundstation.links.live import LiveStation
-    from groundstation.links.serial_link import SerialLink
 
     clock = WallClock()
     core = GroundStation(config, clock)

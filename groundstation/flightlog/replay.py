@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from protocol.camera import CameraParser
-from protocol.control_record import decode_control
+from protocol.control_record import CONTROL, decode_control
 from protocol.link import LinkParser
 from protocol.log import VERSION, LogReader
 from protocol.sigframe import Packet
@@ -46,6 +46,7 @@ class FlightData:
     notes: list[tuple[float, str]] = field(default_factory=list)
     report: dict[str, Any] = field(default_factory=dict)
     port_stats: dict[str, dict[str, Any]] = field(default_factory=dict)
+    bad_control: list[tuple[float, int]] = field(default_factory=list)  # (t_s, size) skipped
 
     def not_a_flight_log(self) -> str | None:
         """Why this file is not a flight log, or None if it is one (however damaged).
@@ -91,6 +92,10 @@ class FlightData:
         if tail:
             lines.append(f"the log ends with {tail} bytes that are not a whole record "
                          f"(cut off mid-record at offset {r['bytes_in'] - tail}); ignored")
+        if self.bad_control:
+            t_s, size = self.bad_control[0]
+            lines.append(f"{len(self.bad_control)} control record(s) of the wrong size skipped "
+                         f"(the first at {t_s:g} s: {size} bytes, expected {CONTROL.size})")
         for stream, stats in self.port_stats.items():
             faults = sum(stats.get(k, 0) for k in
                          ("checksum_errors", "length_errors", "stop_errors", "field_errors",
@@ -133,8 +138,9 @@ def replay_log(path: str | os.PathLike | bytes,
         elif sid == 4:
             try:
                 fields = decode_control(record.data)
-            except ValueError:
-                continue        # a control record of the wrong size: not ours to guess at
+            except ValueError:  # a control record of the wrong size: not ours to guess at
+                data.bad_control.append((t_s, len(record.data)))
+                continue
             fields["t_log_s"] = t_s
             data.control.append(fields)
         elif sid == 5:

@@ -39,6 +39,18 @@ class SerialLink:
         self.connects = 0
         self.losses = 0
 
+    @staticmethod
+    def url_problem(url: str, baudrate: int = RADIO_BAUD) -> str | None:
+        """Why `url` can never be opened (an unknown URL scheme, an invalid baud rate), without
+        opening it; None if it may (a missing device or an absent server is retried, not this)."""
+        try:
+            serial.serial_for_url(url, do_not_open=True, baudrate=baudrate)
+        except ValueError as exc:
+            return str(exc)
+        except serial.SerialException:
+            return None
+        return None
+
     @property
     def connected(self) -> bool:
         return self._port is not None
