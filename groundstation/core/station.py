@@ -23,15 +23,18 @@ clock is asked). Time must not run backwards.
 
 Faulty packets. The receivers hand out only packets that passed signature, stop byte,
 Fletcher-8 and field-range checks (protocol's parser builds no object for anything else), and
-readings, link health and so the controllers are fed from those alone. A fault is a number in
-the counters, nothing more.
+of those only the ones that pass the plausibility checks (groundstation/plausibility.py: what
+Fletcher-8 lets through); readings, link health and so the controllers are fed from those
+alone. A fault is a number in the counters (and an event), nothing more.
 
 Link health. No valid radio packet for `link_timeout_s` -> the radio link is lost: the
 controllers are reset and stop commanding, a manual command falls to STOP, MOTORS keeps going at
 10 Hz with zero thrust (an explicit stop is faster than the firmware's 500 ms motor timeout and
 holds if only the downlink died). The next valid packet restores the link; controllers that are
-on resume from their reset state at their next sample. The camera port has its own monitor:
-the position controller waits (zero output, reset) without a fresh valid camera fix.
+on resume from their reset state at their next sample. The camera port has its own monitor.
+A controller that was running and loses its source (compass flagged or stale, camera fix
+lost, vane stuck) holds and resumes bumplessly (control_loop.py, docs/faults.md); the faults in
+force are in `snapshot().faults`.
 """
 from __future__ import annotations
 
