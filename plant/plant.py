@@ -13,14 +13,16 @@ takes effect from the next step.
 from __future__ import annotations
 
 import math
+from math import copysign, isfinite
 
 from plant.dynamics.control import thrust_pair_for_yaw_moment
-from plant.dynamics.equations import make_derivative
-from plant.dynamics.kinematics import euler_from_quaternion, quaternion_from_euler
+from plant.dynamics.equations import derivative_closure
+from plant.dynamics.kinematics import euler_from_rotation, quaternion_from_euler, rotation_matrix
+from plant.dynamics.specialise import specialise
 from plant.initial import InitialState
-from plant.integrator import normalise_quaternion, rk4_step
+from plant.integrator import make_rk4_step
 from plant.parameters import PlantParams
-from plant.truth import Truth
+from plant.truth import Truth, build_truth
 from plant.wind.constant import ConstantWind
 
 DEFAULT_STEP_S = 0.05   # RK4; error vs solve_ivp in docs/plant.md
@@ -37,21 +39,30 @@ class Plant:
         self.initial.check_above_ground(self.params)
         self.step_s = float(step_s)
         self.ground_wind_altitude_m = ground_wind_altitude_m
-        self._f = make_derivative(self.params)
+        f = derivative_closure(self.params)
+        self._f = specialise(f)                     # = make_derivative(params)
+        self._rk4 = make_rk4_step(f, self.step_s)   # f inlined at its four stages
         self._n = 0
         self._t1 = self._t2 = 0.0
+        self._k1 = None     # f at (state, thrust, wind) as truth() computed it: the next step's k1
         x, y, z = self.initial.resolved_position(self.params)
         i = self.initial
         q = quaternion_from_euler(math.radians(i.roll_deg), math.radians(i.pitch_deg), math.radians(i.yaw_deg))
-        self._s = [x, y, z, *q, *map(float, i.velocity_body_mps), *map(float, i.rates_body_rps)]
+        self._s = (x, y, z, *q, *map(float, i.velocity_body_mps), *map(float, i.rates_body_rps))
         self._w0 = self._wind_at(0.0)
+        a = self.params.airship
+        self._rc, self._g, self._ground_contact = a.gondola_distance_m, a.gravity_mps2, a.ground_contact
 
     # --- inputs ---
     def set_thrust(self, motor1_n: float, motor2_n: float) -> None:
         """Motor thrusts along +x body (N), held constant until the next call. Motor 1 is port."""
         if not (math.isfinite(motor1_n) and math.isfinite(motor2_n)):
             raise ValueError(f"set_thrust: thrusts must be finite, got {motor1_n}, {motor2_n}")
-        self._t1, self._t2 = float(motor1_n), float(motor2_n)
+        t1, t2 = float(motor1_n), float(motor2_n)
+        if self._k1 is not None and not (t1 == self._t1 and t2 == self._t2 and copysign(1.0, t1) ==
+                                         copysign(1.0, self._t1) and copysign(1.0, t2) == copysign(1.0, self._t2)):
+            self._k1 = None     # computed with another thrust (0.0 and -0.0 differ here too)
+        self._t1, self._t2 = t1, t2
 
     def set_yaw_moment(self, moment_nm: float) -> None:
         """A pure yaw moment (positive = nose clockwise from above) as the thrust pair
@@ -66,22 +77,28 @@ class Plant:
     @property
     def state(self) -> tuple[float, ...]:
         """(x, y, z, q0, q1, q2, q3, u, v, w, p, q, r)."""
-        return tuple(self._s)
+        return self._s
 
     def _wind_at(self, t_s: float):
         return self.wind.velocity_ned(t_s, -self._s[2])
 
     def step(self) -> None:
         h = self.step_s
-        t = self._n * h
-        wm = self._wind_at(t + 0.5 * h)
-        w1 = self._wind_at((self._n + 1) * h)
-        s = rk4_step(self._f, self._s, h, self._t1, self._t2, self._w0, wm, w1)
-        self._s = normalise_quaternion(s)
-        self._n += 1
+        n = self._n
+        s = self._s
+        altitude_m = -s[2]
+        velocity_ned = self.wind.velocity_ned
+        w0x, w0y, w0z = self._w0
+        wmx, wmy, wmz = velocity_ned(n * h + 0.5 * h, altitude_m)
+        w1 = velocity_ned((n + 1) * h, altitude_m)
+        w1x, w1y, w1z = w1
+        s = self._rk4(s, self._t1, self._t2, w0x, w0y, w0z, wmx, wmy, wmz, w1x, w1y, w1z, self._k1)
+        self._s = s
+        self._k1 = None
+        self._n = n + 1
         self._w0 = w1
-        if not all(map(math.isfinite, s)):
-            raise FloatingPointError(f"plant state is not finite at t = {self.t_s:.3f} s: {s}")
+        if not all(map(isfinite, s)):
+            raise FloatingPointError(f"plant state is not finite at t = {self.t_s:.3f} s: {list(s)}")
 
     def advance_to(self, t_s: float) -> None:
         """Step until the plant is at the last grid point at or before t_s."""
@@ -99,41 +116,33 @@ class Plant:
         w = self._w0
         aux: dict = {}
         ds = self._f(s, self._t1, self._t2, *w, aux=aux)
+        self._k1 = ds                       # the next step's k1 while the thrust stays
         x, y, z, q0, q1, q2, q3, u, v, wv, p, q, r = s
         ud, vd, wd, pd, qd, rd = aux["accel_body"]
-        a = self.params.airship
-        rc = a.gondola_distance_m
-        g = a.gravity_mps2
-        # R^T e_z: the down direction in body axes
-        gx, gy, gz = 2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1), 1.0 - 2.0 * (q1 * q1 + q2 * q2)
-        # acceleration of the gondola point (0, 0, rc): v_dot + w x v + w_dot x r + w x (w x r)
-        wxv = (q * wv - r * v, r * u - p * wv, p * v - q * u)
-        wdxr = (qd * rc, -pd * rc, 0.0)
-        wxr = (q * rc, -p * rc, 0.0)
-        wxwxr = (q * wxr[2] - r * wxr[1], r * wxr[0] - p * wxr[2], p * wxr[1] - q * wxr[0])
-        acc = (ud + wxv[0] + wdxr[0] + wxwxr[0], vd + wxv[1] + wdxr[1] + wxwxr[1],
-               wd + wxv[2] + wdxr[2] + wxwxr[2])
-        f = (acc[0] - g * gx, acc[1] - g * gy, acc[2] - g * gz)
+        rc = self._rc
+        g = self._g
+        # R, body -> NED; its last row R^T e_z is the down direction in body axes
+        r11, r12, r13, r21, r22, r23, gx, gy, gz = rotation_matrix(q0, q1, q2, q3)
+        # acceleration of the gondola point (0, 0, rc): v_dot + w x v + w_dot x r + w x (w x r),
+        # the vectors' components as locals (x, y, z); w_dot x r and w x r have z = 0.0
+        wxv_x, wxv_y, wxv_z = q * wv - r * v, r * u - p * wv, p * v - q * u
+        wdxr_x, wdxr_y = qd * rc, -pd * rc
+        wxr_x, wxr_y = q * rc, -p * rc
+        wxwxr_x, wxwxr_y, wxwxr_z = q * 0.0 - r * wxr_y, r * wxr_x - p * 0.0, p * wxr_y - q * wxr_x
+        f = (ud + wxv_x + wdxr_x + wxwxr_x - g * gx, vd + wxv_y + wdxr_y + wxwxr_y - g * gy,
+             wd + wxv_z + 0.0 + wxwxr_z - g * gz)
         # wind in body axes: R^T w
-        r11 = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
-        r12 = 2.0 * (q1 * q2 - q0 * q3)
-        r13 = 2.0 * (q1 * q3 + q0 * q2)
-        r21 = 2.0 * (q1 * q2 + q0 * q3)
-        r22 = 1.0 - 2.0 * (q1 * q1 + q3 * q3)
-        r23 = 2.0 * (q2 * q3 - q0 * q1)
-        wb = (r11 * w[0] + r21 * w[1] + gx * w[2], r12 * w[0] + r22 * w[1] + gy * w[2],
-              r13 * w[0] + r23 * w[1] + gz * w[2])
-        air = (wb[0] - (u + wxr[0]), wb[1] - (v + wxr[1]), wb[2] - (wv + wxr[2]))
-        roll, pitch, yaw = euler_from_quaternion(q0, q1, q2, q3)
-        contact_depth = z + gz * rc
-        return Truth(
-            t_s=t, position_ned_m=(x, y, z), velocity_ned_mps=(ds[0], ds[1], ds[2]),
-            roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
-            velocity_body_mps=(u, v, wv), rates_body_rps=(p, q, r),
-            specific_force_gondola_mps2=f, air_velocity_gondola_body_mps=air,
-            wind_ned_mps=tuple(w), wind_ground_ned_mps=self.wind.velocity_ned(t, self.ground_wind_altitude_m),
-            tether_tension_n=aux["tether_tension_n"],
-            on_ground=a.ground_contact and contact_depth >= -1e-3,
-            heading_deg=math.degrees(yaw) % 360.0, thrust_n=(self._t1, self._t2),
-            quaternion=(q0, q1, q2, q3),
-        )
+        wn, we, wdown = w
+        air = (r11 * wn + r21 * we + gx * wdown - (u + wxr_x), r12 * wn + r22 * we + gy * wdown - (v + wxr_y),
+               r13 * wn + r23 * we + gz * wdown - (wv + 0.0))
+        roll, pitch, yaw = euler_from_rotation(r11, r21, gx, gy, gz)
+        return build_truth({
+            "t_s": t, "position_ned_m": (x, y, z), "velocity_ned_mps": (ds[0], ds[1], ds[2]),
+            "roll_rad": roll, "pitch_rad": pitch, "yaw_rad": yaw,
+            "velocity_body_mps": (u, v, wv), "rates_body_rps": (p, q, r),
+            "specific_force_gondola_mps2": f, "air_velocity_gondola_body_mps": air,
+            "wind_ned_mps": tuple(w), "wind_ground_ned_mps": self.wind.velocity_ned(t, self.ground_wind_altitude_m),
+            "tether_tension_n": aux["tether_tension_n"],
+            "on_ground": self._ground_contact and z + gz * rc >= -1e-3,
+            "heading_deg": math.degrees(yaw) % 360.0, "thrust_n": (self._t1, self._t2),
+            "quaternion": (q0, q1, q2, q3)})

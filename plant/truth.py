@@ -24,3 +24,15 @@ class Truth:
     heading_deg: float = 0.0                             # yaw in degrees, [0, 360)
     thrust_n: tuple[float, float] = (0.0, 0.0)           # motor 1 (port), motor 2 (starboard)
     quaternion: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)   # body -> NED
+
+
+def build_truth(values: dict) -> Truth:
+    """A Truth from every field's value, in the fields' order, without the frozen dataclass's
+    per-field __init__ (8x faster; the same object: equal, hashable, immutable through its
+    attributes). For the hot paths: the plant's truth() and the bench's interpolation."""
+    t = _new(Truth)
+    t.__dict__.update(values)
+    return t
+
+
+_new = object.__new__

@@ -28,7 +28,7 @@ import math
 from collections import deque
 
 from plant.dynamics.kinematics import quaternion_from_euler
-from plant.truth import Truth
+from plant.truth import Truth, build_truth as _make_truth
 
 __all__ = ["TruthFeed", "TruthAt", "TRUTH_MODES", "contract_truth", "truth_from_fields",
            "CONTRACT_FIELDS", "COMPONENT_FIELDS"]
@@ -75,17 +75,6 @@ def contract_truth(truth: Truth, thrust_n: tuple[float, float]) -> Truth:
 
 def _wrap_pi(a: float) -> float:
     return (a + math.pi) % TWO_PI - math.pi
-
-
-def _make_truth(values: dict) -> Truth:
-    """A Truth without the frozen dataclass's per-field __init__ (8x faster; the same object:
-    equal, hashable, immutable through its attributes). The hot path of interpolation."""
-    t = _new(Truth)
-    t.__dict__.update(values)
-    return t
-
-
-_new = object.__new__
 
 
 class _Segment:

@@ -7,6 +7,11 @@ Inputs held over a step: motor thrusts t1, t2 (N) and the wind at the airship in
 Everything is plain float arithmetic: numpy on 3-vectors costs microseconds a call, and this
 function runs four times a step. (M_rigid + M_A)^-1 is computed once; it splits into the
 longitudinal (u, w, q) and lateral (v, p, r) blocks, used as such.
+
+`derivative_closure` is the readable form: the sum of the terms, each a call to its module's
+function (rigid_body.py, fins.py, ...). `make_derivative` is the same function specialised for the
+parameter set (plant/dynamics/specialise.py): the term functions inlined, the parameters
+constants, the switched-off terms gone; the same floats to the bit, about twice as fast.
 """
 from __future__ import annotations
 
@@ -19,7 +24,9 @@ from plant.dynamics.drag import make_drag
 from plant.dynamics.fins import make_fins
 from plant.dynamics.ground import make_ground
 from plant.dynamics.hull_viscous import make_hull_viscous
+from plant.dynamics.kinematics import quaternion_rate, rotation_matrix
 from plant.dynamics.rigid_body import make_rigid_body
+from plant.dynamics.specialise import specialise
 from plant.dynamics.tether import make_tether
 from plant.parameters import PlantParams, derive
 
@@ -32,8 +39,13 @@ def make_derivative(params: PlantParams):
     """f(state, t1, t2, wx, wy, wz, aux=None) -> state derivative (tuple of 13).
 
     If `aux` is a dict it receives the tether tension, the ground's normal force and the body
-    accelerations (for the truth's specific force).
+    accelerations (for the truth's specific force). derivative_closure(params), specialised.
     """
+    return specialise(derivative_closure(params))
+
+
+def derivative_closure(params: PlantParams):
+    """make_derivative's function before specialisation: the terms as calls (the reference)."""
     a, te = params.airship, params.tether
     d = derive(a)
     mi = d.mass_total_inv
@@ -84,16 +96,7 @@ def make_derivative(params: PlantParams):
 
     def derivative(s, t1, t2, wx, wy, wz, aux=None):
         x, y, z, q0, q1, q2, q3, u, v, w, p, q, r = s
-        # R (body -> NED), kinematics/rotation_matrix inlined
-        r11 = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
-        r12 = 2.0 * (q1 * q2 - q0 * q3)
-        r13 = 2.0 * (q1 * q3 + q0 * q2)
-        r21 = 2.0 * (q1 * q2 + q0 * q3)
-        r22 = 1.0 - 2.0 * (q1 * q1 + q3 * q3)
-        r23 = 2.0 * (q2 * q3 - q0 * q1)
-        r31 = 2.0 * (q1 * q3 - q0 * q2)
-        r32 = 2.0 * (q2 * q3 + q0 * q1)
-        r33 = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+        r11, r12, r13, r21, r22, r23, r31, r32, r33 = rotation_matrix(q0, q1, q2, q3)   # R, body -> NED
         xd = r11 * u + r12 * v + r13 * w
         yd = r21 * u + r22 * v + r23 * w
         zd = r31 * u + r32 * v + r33 * w
@@ -143,10 +146,7 @@ def make_derivative(params: PlantParams):
             fy += dy
             fz += dz
         # ground contact at the gondola, (0, 0, rc) in body axes
-        gvx = xd + r11 * q * rc - r12 * p * rc
-        gvy = yd + r21 * q * rc - r22 * p * rc
-        gvz = zd + r31 * q * rc - r32 * p * rc
-        gnx, gny, gnz, normal = ground(z, r13, r23, r33, gvx, gvy, gvz)
+        gnx, gny, gnz, normal = ground(z, xd, yd, zd, p, q, r11, r12, r21, r22, r31, r32, r33)
         if normal != 0.0:
             gbx = r11 * gnx + r21 * gny + r31 * gnz
             gby = r12 * gnx + r22 * gny + r32 * gnz
@@ -180,9 +180,7 @@ def make_derivative(params: PlantParams):
             aux["tether_tension_n"] = tension
             aux["ground_normal_n"] = normal
             aux["accel_body"] = (ud, vd, wd, pd, qd, rd)
-        return (xd, yd, zd,
-                0.5 * (-q1 * p - q2 * q - q3 * r), 0.5 * (q0 * p + q2 * r - q3 * q),
-                0.5 * (q0 * q - q1 * r + q3 * p), 0.5 * (q0 * r + q1 * q - q2 * p),
-                ud, vd, wd, pd, qd, rd)
+        q0d, q1d, q2d, q3d = quaternion_rate(q0, q1, q2, q3, p, q, r)
+        return xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd
 
     return derivative

@@ -16,11 +16,16 @@ def make_ground(enabled: bool, contact_below_cov_m: float, stiffness: float, dam
     d = contact_below_cov_m
     vs2 = friction_speed_mps * friction_speed_mps
 
-    def ground(z, r13, r23, r33, vx, vy, vz):
-        """NED force at the contact point and the normal force; (vx, vy, vz) its NED velocity."""
+    def ground(z, xd, yd, zd, p, q, r11, r12, r21, r22, r31, r32, r33):
+        """NED force at the contact point and the normal force, for the COV at depth z moving at
+        (xd, yd, zd) NED with body rates p, q, and R (body -> NED)."""
         depth = z + r33 * d
         if not enabled or depth <= 0.0:
             return 0.0, 0.0, 0.0, 0.0
+        # the contact point's NED velocity: V + R (omega x r_gc), r_gc = (0, 0, d) in body axes
+        vx = xd + r11 * q * d - r12 * p * d
+        vy = yd + r21 * q * d - r22 * p * d
+        vz = zd + r31 * q * d - r32 * p * d
         n = stiffness * depth + damping * vz
         if n <= 0.0:
             return 0.0, 0.0, 0.0, 0.0

@@ -10,11 +10,14 @@ import math
 
 
 def rotation_matrix(q0: float, q1: float, q2: float, q3: float) -> tuple[float, ...]:
-    """R (body -> NED) row-major as 9 floats."""
+    """R (body -> NED) row-major as 9 floats. Each product of two components is computed once
+    (the same value wherever it appears)."""
+    q1q1, q2q2, q3q3 = q1 * q1, q2 * q2, q3 * q3
+    q1q2, q0q3, q1q3, q0q2, q2q3, q0q1 = q1 * q2, q0 * q3, q1 * q3, q0 * q2, q2 * q3, q0 * q1
     return (
-        1.0 - 2.0 * (q2 * q2 + q3 * q3), 2.0 * (q1 * q2 - q0 * q3), 2.0 * (q1 * q3 + q0 * q2),
-        2.0 * (q1 * q2 + q0 * q3), 1.0 - 2.0 * (q1 * q1 + q3 * q3), 2.0 * (q2 * q3 - q0 * q1),
-        2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1), 1.0 - 2.0 * (q1 * q1 + q2 * q2),
+        1.0 - 2.0 * (q2q2 + q3q3), 2.0 * (q1q2 - q0q3), 2.0 * (q1q3 + q0q2),
+        2.0 * (q1q2 + q0q3), 1.0 - 2.0 * (q1q1 + q3q3), 2.0 * (q2q3 - q0q1),
+        2.0 * (q1q3 - q0q2), 2.0 * (q2q3 + q0q1), 1.0 - 2.0 * (q1q1 + q2q2),
     )
 
 
@@ -28,11 +31,12 @@ def quaternion_from_euler(roll_rad: float, pitch_rad: float, yaw_rad: float) -> 
 
 def euler_from_quaternion(q0: float, q1: float, q2: float, q3: float) -> tuple[float, float, float]:
     """ZYX (roll, pitch, yaw) in radians; yaw in (-pi, pi]."""
-    r31 = 2.0 * (q1 * q3 - q0 * q2)
-    r32 = 2.0 * (q2 * q3 + q0 * q1)
-    r33 = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
-    r21 = 2.0 * (q1 * q2 + q0 * q3)
-    r11 = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
+    r11, _, _, r21, _, _, r31, r32, r33 = rotation_matrix(q0, q1, q2, q3)
+    return euler_from_rotation(r11, r21, r31, r32, r33)
+
+
+def euler_from_rotation(r11: float, r21: float, r31: float, r32: float, r33: float) -> tuple[float, float, float]:
+    """ZYX (roll, pitch, yaw) in radians from the entries of R they need; yaw in (-pi, pi]."""
     return (math.atan2(r32, r33), -math.asin(max(-1.0, min(1.0, r31))), math.atan2(r21, r11))
 
 
