@@ -14,14 +14,17 @@ from plant.dynamics.specialise import specialise
 
 
 def make_rk4_step(f, h: float):
-    """step(s, t1, t2, w0x, w0y, w0z, wmx, wmy, wmz, w1x, w1y, w1z, k1=None) -> the state after
-    one RK4 step of size h from state s, its quaternion normalised; w0, wm, w1 the wind at t,
-    t + h/2, t + h. `k1`, if given, is f at (s, t1, t2, w0) (the truth has computed it)."""
+    """step(s, t1, t2, w0, wm, w1, k1=None) -> the state after one RK4 step of size h from state
+    s, its quaternion normalised; w0, wm, w1 the wind (NED triples) at t, t + h/2, t + h. `k1`, if
+    given, is f at (s, t1, t2, w0) (the truth has computed it)."""
     h2 = 0.5 * h
     h6 = h / 6.0
 
-    def rk4_step(s, t1, t2, w0x, w0y, w0z, wmx, wmy, wmz, w1x, w1y, w1z, k1=None):
+    def rk4_step(s, t1, t2, w0, wm, w1, k1=None):
         x, y, z, q0, q1, q2, q3, u, v, w, p, q, r = s
+        w0x, w0y, w0z = w0
+        wmx, wmy, wmz = wm
+        w1x, w1y, w1z = w1
         if k1 is None:
             a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12 = f(s, t1, t2, w0x, w0y, w0z)
         else:

@@ -13,16 +13,16 @@ takes effect from the next step.
 from __future__ import annotations
 
 import math
-from math import copysign, isfinite
+from math import copysign, fsum, isfinite
 
 from plant.dynamics.control import thrust_pair_for_yaw_moment
-from plant.dynamics.equations import derivative_closure
-from plant.dynamics.kinematics import euler_from_rotation, quaternion_from_euler, rotation_matrix
+from plant.dynamics.equations import derivative_closure, derivative_with_extras
+from plant.dynamics.kinematics import quaternion_from_euler
 from plant.dynamics.specialise import specialise
 from plant.initial import InitialState
 from plant.integrator import make_rk4_step
 from plant.parameters import PlantParams
-from plant.truth import Truth, build_truth
+from plant.truth import Truth, build_truth, make_measures
 from plant.wind.constant import ConstantWind
 
 DEFAULT_STEP_S = 0.05   # RK4; error vs solve_ivp in docs/plant.md
@@ -39,9 +39,12 @@ class Plant:
         self.initial.check_above_ground(self.params)
         self.step_s = float(step_s)
         self.ground_wind_altitude_m = ground_wind_altitude_m
-        f = derivative_closure(self.params)
+        full = derivative_with_extras(self.params)
+        f = derivative_closure(self.params, full)
         self._f = specialise(f)                     # = make_derivative(params)
         self._rk4 = make_rk4_step(f, self.step_s)   # f inlined at its four stages
+        a = self.params.airship
+        self._measures = specialise(make_measures(full, a.gondola_distance_m, a.gravity_mps2))
         self._n = 0
         self._t1 = self._t2 = 0.0
         self._k1 = None     # f at (state, thrust, wind) as truth() computed it: the next step's k1
@@ -50,8 +53,7 @@ class Plant:
         q = quaternion_from_euler(math.radians(i.roll_deg), math.radians(i.pitch_deg), math.radians(i.yaw_deg))
         self._s = (x, y, z, *q, *map(float, i.velocity_body_mps), *map(float, i.rates_body_rps))
         self._w0 = self._wind_at(0.0)
-        a = self.params.airship
-        self._rc, self._g, self._ground_contact = a.gondola_distance_m, a.gravity_mps2, a.ground_contact
+        self._ground_contact = a.ground_contact
 
     # --- inputs ---
     def set_thrust(self, motor1_n: float, motor2_n: float) -> None:
@@ -59,8 +61,8 @@ class Plant:
         if not (math.isfinite(motor1_n) and math.isfinite(motor2_n)):
             raise ValueError(f"set_thrust: thrusts must be finite, got {motor1_n}, {motor2_n}")
         t1, t2 = float(motor1_n), float(motor2_n)
-        if self._k1 is not None and not (t1 == self._t1 and t2 == self._t2 and copysign(1.0, t1) ==
-                                         copysign(1.0, self._t1) and copysign(1.0, t2) == copysign(1.0, self._t2)):
+        if self._k1 is not None and (t1 != self._t1 or t2 != self._t2 or (t1 == 0.0 and copysign(1.0, t1) != copysign(1.0, self._t1))
+                                     or (t2 == 0.0 and copysign(1.0, t2) != copysign(1.0, self._t2))):
             self._k1 = None     # computed with another thrust (0.0 and -0.0 differ here too)
         self._t1, self._t2 = t1, t2
 
@@ -83,66 +85,57 @@ class Plant:
         return self.wind.velocity_ned(t_s, -self._s[2])
 
     def step(self) -> None:
-        h = self.step_s
-        n = self._n
-        s = self._s
-        altitude_m = -s[2]
-        velocity_ned = self.wind.velocity_ned
-        w0x, w0y, w0z = self._w0
-        wmx, wmy, wmz = velocity_ned(n * h + 0.5 * h, altitude_m)
-        w1 = velocity_ned((n + 1) * h, altitude_m)
-        w1x, w1y, w1z = w1
-        s = self._rk4(s, self._t1, self._t2, w0x, w0y, w0z, wmx, wmy, wmz, w1x, w1y, w1z, self._k1)
-        self._s = s
-        self._k1 = None
-        self._n = n + 1
-        self._w0 = w1
-        if not all(map(isfinite, s)):
-            raise FloatingPointError(f"plant state is not finite at t = {self.t_s:.3f} s: {list(s)}")
+        self._run(1)
 
     def advance_to(self, t_s: float) -> None:
         """Step until the plant is at the last grid point at or before t_s."""
         target = math.floor(t_s / self.step_s + 1e-9)
         if target < self._n:
             raise ValueError(f"advance_to: t_s = {t_s} is before the plant's time {self.t_s}")
-        step = self.step
-        for _ in range(target - self._n):
-            step()
+        if target > self._n:
+            self._run(target - self._n)
+
+    def _run(self, steps: int) -> None:
+        """`steps` RK4 steps, the inputs held; the wind at t, t + h/2, t + h of each, at the
+        altitude the step starts from."""
+        h = self.step_s
+        n = self._n
+        s = self._s
+        t1, t2 = self._t1, self._t2
+        rk4 = self._rk4
+        velocity_ned = self.wind.velocity_ned
+        w0 = self._w0
+        k1 = self._k1
+        self._k1 = None
+        for n in range(n, n + steps):
+            altitude_m = -s[2]
+            wm = velocity_ned(n * h + 0.5 * h, altitude_m)
+            w1 = velocity_ned((n + 1) * h, altitude_m)
+            s = rk4(s, t1, t2, w0, wm, w1, k1)
+            k1 = None
+            self._s, self._n, self._w0 = s, n + 1, w1
+            w0 = w1
+            try:
+                finite = isfinite(fsum(s))      # all finite, unless the exact sum overflows:
+            except OverflowError:
+                finite = False
+            if not (finite or all(map(isfinite, s))):   # then each is asked
+                raise FloatingPointError(f"plant state is not finite at t = {self.t_s:.3f} s: {list(s)}")
 
     # --- outputs ---
     def truth(self) -> Truth:
         s = self._s
-        t = self.t_s
+        t = self._n * self.step_s
         w = self._w0
-        aux: dict = {}
-        ds = self._f(s, self._t1, self._t2, *w, aux=aux)
-        self._k1 = ds                       # the next step's k1 while the thrust stays
-        x, y, z, q0, q1, q2, q3, u, v, wv, p, q, r = s
-        ud, vd, wd, pd, qd, rd = aux["accel_body"]
-        rc = self._rc
-        g = self._g
-        # R, body -> NED; its last row R^T e_z is the down direction in body axes
-        r11, r12, r13, r21, r22, r23, gx, gy, gz = rotation_matrix(q0, q1, q2, q3)
-        # acceleration of the gondola point (0, 0, rc): v_dot + w x v + w_dot x r + w x (w x r),
-        # the vectors' components as locals (x, y, z); w_dot x r and w x r have z = 0.0
-        wxv_x, wxv_y, wxv_z = q * wv - r * v, r * u - p * wv, p * v - q * u
-        wdxr_x, wdxr_y = qd * rc, -pd * rc
-        wxr_x, wxr_y = q * rc, -p * rc
-        wxwxr_x, wxwxr_y, wxwxr_z = q * 0.0 - r * wxr_y, r * wxr_x - p * 0.0, p * wxr_y - q * wxr_x
-        f = (ud + wxv_x + wdxr_x + wxwxr_x - g * gx, vd + wxv_y + wdxr_y + wxwxr_y - g * gy,
-             wd + wxv_z + 0.0 + wxwxr_z - g * gz)
-        # wind in body axes: R^T w
-        wn, we, wdown = w
-        air = (r11 * wn + r21 * we + gx * wdown - (u + wxr_x), r12 * wn + r22 * we + gy * wdown - (v + wxr_y),
-               r13 * wn + r23 * we + gz * wdown - (wv + 0.0))
-        roll, pitch, yaw = euler_from_rotation(r11, r21, gx, gy, gz)
+        m = self._measures(s, self._t1, self._t2, w)
+        self._k1 = m[:13]                   # the next step's k1 while the thrust stays
+        roll, pitch, yaw = m[20:23]
         return build_truth({
-            "t_s": t, "position_ned_m": (x, y, z), "velocity_ned_mps": (ds[0], ds[1], ds[2]),
+            "t_s": t, "position_ned_m": s[0:3], "velocity_ned_mps": m[0:3],
             "roll_rad": roll, "pitch_rad": pitch, "yaw_rad": yaw,
-            "velocity_body_mps": (u, v, wv), "rates_body_rps": (p, q, r),
-            "specific_force_gondola_mps2": f, "air_velocity_gondola_body_mps": air,
+            "velocity_body_mps": s[7:10], "rates_body_rps": s[10:13],
+            "specific_force_gondola_mps2": m[14:17], "air_velocity_gondola_body_mps": m[17:20],
             "wind_ned_mps": tuple(w), "wind_ground_ned_mps": self.wind.velocity_ned(t, self.ground_wind_altitude_m),
-            "tether_tension_n": aux["tether_tension_n"],
-            "on_ground": self._ground_contact and z + gz * rc >= -1e-3,
+            "tether_tension_n": m[13], "on_ground": self._ground_contact and m[23] >= -1e-3,
             "heading_deg": math.degrees(yaw) % 360.0, "thrust_n": (self._t1, self._t2),
-            "quaternion": (q0, q1, q2, q3)})
+            "quaternion": s[3:7]})

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from plant.dynamics.kinematics import euler_from_rotation
+
 
 @dataclass(frozen=True)
 class Truth:
@@ -36,3 +38,33 @@ def build_truth(values: dict) -> Truth:
 
 
 _new = object.__new__
+
+
+def make_measures(derivative_with_extras, gondola_distance_m: float, gravity_mps2: float):
+    """measures(s, t1, t2, wind) -> the numbers of the truth at state s (flat, for specialise):
+    the 13 of the state derivative, the tether tension, the specific force and the air velocity
+    at the gondola (body axes), roll, pitch, yaw, and the gondola's depth below the ground plane.
+    `wind`: at the airship, NED."""
+    rc, g = gondola_distance_m, gravity_mps2
+
+    def measures(s, t1, t2, wind):
+        wn, we, wd = wind
+        xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd_, pd, qd, rd, tension, normal, \
+            r11, r12, r13, r21, r22, r23, gx, gy, gz = derivative_with_extras(s, t1, t2, wn, we, wd)
+        x, y, z, q0, q1, q2, q3, u, v, w, p, q, r = s
+        # (gx, gy, gz) = R^T e_z, the down direction in body axes. The acceleration of the gondola
+        # point (0, 0, rc): v_dot + w x v + w_dot x r + w x (w x r); w_dot x r and w x r have z = 0
+        wxr_x = q * rc
+        wxr_y = -p * rc
+        fx = ud + (q * w - r * v) + qd * rc + (q * 0.0 - r * wxr_y) - g * gx
+        fy = vd + (r * u - p * w) + -pd * rc + (r * wxr_x - p * 0.0) - g * gy
+        fz = wd_ + (p * v - q * u) + 0.0 + (p * wxr_y - q * wxr_x) - g * gz
+        # the air at the gondola: the wind in body axes, R^T w, less the point's velocity
+        ax = r11 * wn + r21 * we + gx * wd - (u + wxr_x)
+        ay = r12 * wn + r22 * we + gy * wd - (v + wxr_y)
+        az = r13 * wn + r23 * we + gz * wd - (w + 0.0)
+        roll, pitch, yaw = euler_from_rotation(r11, r21, gx, gy, gz)
+        return (xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd_, pd, qd, rd, tension,
+                fx, fy, fz, ax, ay, az, roll, pitch, yaw, z + gz * rc)
+
+    return measures

@@ -44,8 +44,26 @@ def make_derivative(params: PlantParams):
     return specialise(derivative_closure(params))
 
 
-def derivative_closure(params: PlantParams):
-    """make_derivative's function before specialisation: the terms as calls (the reference)."""
+def derivative_closure(params: PlantParams, full=None):
+    """make_derivative's function before specialisation: the terms as calls (the reference).
+    `full`: the derivative_with_extras(params) it is built on, if already made."""
+    full = full or derivative_with_extras(params)
+
+    def derivative(s, t1, t2, wx, wy, wz, aux=None):
+        xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd, tension, normal, \
+            r11, r12, r13, r21, r22, r23, r31, r32, r33 = full(s, t1, t2, wx, wy, wz)
+        if aux is not None:
+            aux["tether_tension_n"] = tension
+            aux["ground_normal_n"] = normal
+            aux["accel_body"] = (ud, vd, wd, pd, qd, rd)
+        return xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd
+
+    return derivative
+
+
+def derivative_with_extras(params: PlantParams):
+    """f(state, t1, t2, wx, wy, wz) -> the 13 of the state derivative, then the tether tension,
+    the ground's normal force and R (body -> NED) row-major: what the truth reads besides."""
     a, te = params.airship, params.tether
     d = derive(a)
     mi = d.mass_total_inv
@@ -94,7 +112,7 @@ def derivative_closure(params: PlantParams):
     yaw_damping = float(a.yaw_damping_nm_s_per_rad)
     sqrt = math.sqrt
 
-    def derivative(s, t1, t2, wx, wy, wz, aux=None):
+    def derivative_with_extras(s, t1, t2, wx, wy, wz):
         x, y, z, q0, q1, q2, q3, u, v, w, p, q, r = s
         r11, r12, r13, r21, r22, r23, r31, r32, r33 = rotation_matrix(q0, q1, q2, q3)   # R, body -> NED
         xd = r11 * u + r12 * v + r13 * w
@@ -176,11 +194,8 @@ def derivative_closure(params: PlantParams):
         vd = s00 * fy + s01 * mx + s02 * mz
         pd = s10 * fy + s11 * mx + s12 * mz
         rd = s20 * fy + s21 * mx + s22 * mz
-        if aux is not None:
-            aux["tether_tension_n"] = tension
-            aux["ground_normal_n"] = normal
-            aux["accel_body"] = (ud, vd, wd, pd, qd, rd)
         q0d, q1d, q2d, q3d = quaternion_rate(q0, q1, q2, q3, p, q, r)
-        return xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd
+        return (xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd, tension, normal,
+                r11, r12, r13, r21, r22, r23, r31, r32, r33)
 
-    return derivative
+    return derivative_with_extras

@@ -7,6 +7,7 @@ is its transpose.
 from __future__ import annotations
 
 import math
+from math import asin, atan2
 
 
 def rotation_matrix(q0: float, q1: float, q2: float, q3: float) -> tuple[float, ...]:
@@ -37,7 +38,7 @@ def euler_from_quaternion(q0: float, q1: float, q2: float, q3: float) -> tuple[f
 
 def euler_from_rotation(r11: float, r21: float, r31: float, r32: float, r33: float) -> tuple[float, float, float]:
     """ZYX (roll, pitch, yaw) in radians from the entries of R they need; yaw in (-pi, pi]."""
-    return (math.atan2(r32, r33), -math.asin(max(-1.0, min(1.0, r31))), math.atan2(r21, r11))
+    return atan2(r32, r33), -asin(max(-1.0, min(1.0, r31))), atan2(r21, r11)
 
 
 def quaternion_rate(q0, q1, q2, q3, p, q, r):

@@ -62,6 +62,11 @@ def specialise(fn: types.FunctionType):
 def _build(fn):
     s = _Specialiser()
     fdef = s.top(fn)
+    while True:
+        n = sum(1 for _ in ast.walk(fdef))
+        fdef.body = _forward(fdef.body)
+        if sum(1 for _ in ast.walk(fdef)) == n:
+            break
     module = _locate(ast.Module(body=[fdef], type_ignores=[]))
     code = compile(module, f"<specialised {fn.__qualname__}>", "exec")
     namespace = dict(s.globals)
@@ -437,3 +442,123 @@ def _locate(tree):
             elif isinstance(v, ast.AST):
                 stack.append(v)
     return tree
+
+
+# --- single-use temporaries ---
+def _forward(stmts, live_out=frozenset()):
+    """Put each value assigned to a name and then read once, in the head of a later statement of
+    the same block (an assignment's value, an if's test, a return), into that one expression,
+    when nothing in between assigns its operands and the name is not read again (liveness): the
+    same operations on the same operands, evaluated where they are used; one store and one load
+    fewer. A chain of such temporaries becomes one expression, as in the source before it was
+    split into terms."""
+    n = len(stmts)
+    live_after = [frozenset()] * n
+    live = set(live_out)
+    for k in range(n - 1, -1, -1):
+        live_after[k] = frozenset(live)
+        live = _live_before(stmts[k], live)
+    for k, st in enumerate(stmts):
+        if isinstance(st, ast.If):
+            st.body = _forward(st.body, live_after[k]) or [ast.Pass()]
+            st.orelse = _forward(st.orelse, live_after[k])
+    info = [_Stats(st) for st in stmts]
+    dead = [False] * n
+    for i, st in enumerate(stmts):
+        if not (isinstance(st, ast.Assign) and isinstance(st.targets[0], ast.Name)):
+            continue
+        x = st.targets[0].id
+        operands = info[i].reads.keys() | {x}
+        for j in range(i + 1, n):
+            if dead[j]:
+                continue
+            c = info[j].reads.get(x, 0)
+            if c:
+                if c == 1 and x in info[j].head and x not in live_after[j] and _replace(stmts[j], x, st.value):
+                    dead[i] = True
+                    info[j] = _Stats(stmts[j])
+                break
+            if info[j].writes & operands:
+                break
+    for i, st in enumerate(stmts):              # and what nobody reads goes, if it cannot raise
+        if not dead[i] and isinstance(st, ast.Assign) and isinstance(st.targets[0], ast.Name) \
+                and st.targets[0].id not in live_after[i] and _cannot_raise(st.value):
+            dead[i] = True
+    return [st for st, d in zip(stmts, dead) if not d]
+
+
+def _cannot_raise(node) -> bool:
+    return not any(isinstance(n, (ast.Call, ast.Subscript)) or
+                   (isinstance(n, ast.BinOp) and isinstance(n.op, (ast.Div, ast.FloorDiv, ast.Mod, ast.Pow)))
+                   for n in ast.walk(node))
+
+
+class _Stats:
+    """What a statement reads (with counts; an augmented assignment reads its target too), what
+    it reads in its head (evaluated first and always) and what it assigns, nested blocks included."""
+
+    def __init__(self, st):
+        self.reads: dict[str, int] = {}
+        self.writes: set[str] = set()
+        for n in ast.walk(st):
+            if isinstance(n, ast.Name):
+                if isinstance(n.ctx, ast.Load):
+                    self.reads[n.id] = self.reads.get(n.id, 0) + 1
+                else:
+                    self.writes.add(n.id)
+        if isinstance(st, ast.AugAssign) and isinstance(st.target, ast.Name):
+            self.reads[st.target.id] = self.reads.get(st.target.id, 0) + 1
+        self.head = set().union(*(_names_read(h) for h in _heads(st)))
+
+
+def _heads(st) -> list:
+    if isinstance(st, ast.If):
+        return [st.test]
+    if isinstance(st, ast.Assign):
+        t = st.targets[0]
+        return [st.value] + ([t.value, t.slice] if isinstance(t, ast.Subscript) else [])
+    if isinstance(st, (ast.AugAssign, ast.Return)):
+        return [st.value]
+    return []
+
+
+def _live_before(st, live: set) -> set:
+    """The names live before st, given those live after it."""
+    if isinstance(st, ast.Return):
+        return set(_names_read(st.value))
+    if isinstance(st, ast.If):
+        after_body = set(live)
+        for s in reversed(st.body):
+            after_body = _live_before(s, after_body)
+        after_orelse = set(live)
+        for s in reversed(st.orelse):
+            after_orelse = _live_before(s, after_orelse)
+        return _names_read(st.test) | after_body | after_orelse
+    if isinstance(st, ast.Assign) and not isinstance(st.targets[0], ast.Subscript):
+        t = st.targets[0]
+        written = {t.id} if isinstance(t, ast.Name) else {e.id for e in t.elts}
+        return (live - written) | _names_read(st.value)
+    out = set(live) | set(_Stats(st).reads)              # augmented assignments, item stores
+    return out
+
+
+def _replace(st, name: str, value) -> bool:
+    """Put value where `name` is read in the head of st (one place)."""
+    for h in _heads(st):
+        if isinstance(h, ast.Name) and h.id == name:
+            for field in ("test", "value"):
+                if getattr(st, field, None) is h:
+                    setattr(st, field, value)
+                    return True
+        for node in ast.walk(h):
+            for field in node._fields:
+                v = getattr(node, field, None)
+                if isinstance(v, ast.Name) and v.id == name and isinstance(v.ctx, ast.Load):
+                    setattr(node, field, value)
+                    return True
+                if isinstance(v, list):
+                    for k, x in enumerate(v):
+                        if isinstance(x, ast.Name) and x.id == name and isinstance(x.ctx, ast.Load):
+                            v[k] = value
+                            return True
+    return False
