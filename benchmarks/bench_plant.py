@@ -48,13 +48,12 @@ from plant.plant import DEFAULT_STEP_S                       # noqa: E402
 from plant.simulate import prepare                           # noqa: E402
 
 
-def scenario_file(name: str) -> str:
+def scenario_file(name: str) -> str | None:
     for path in (name, os.path.join(ROOT, "plant", "scenarios", f"{name}.toml"),
                  os.path.join(ROOT, "firmware_emu", "scenarios", f"{name}.toml")):
         if os.path.isfile(path):
             return path
-    raise SystemExit(f"bench_plant: --scenario: no scenario {name!r} (a name of plant/scenarios or "
-                     f"firmware_emu/scenarios, or a file)")
+    return None
 
 
 # --- a revision's plant in this process ---
@@ -259,6 +258,10 @@ def main(argv=None) -> int:
         print(f"bench_plant: --repeat: must be at least 1, got {args.repeat}")
         return 2
     path = scenario_file(args.scenario)
+    if path is None:
+        print(f"bench_plant: --scenario: no scenario {args.scenario!r} (a name of plant/scenarios or "
+              f"firmware_emu/scenarios, or a file)")
+        return 2
     if args.rev != "none":
         compare_with_rev(args.rev, path, args.duration, args.repeat)
     if not args.no_solve_ivp:

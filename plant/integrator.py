@@ -14,9 +14,14 @@ from plant.dynamics.specialise import specialise
 
 
 def make_rk4_step(f, h: float):
+    """rk4_closure(f, h) specialised: f inlined at its four stages."""
+    return specialise(rk4_closure(f, h))
+
+
+def rk4_closure(f, h: float):
     """step(s, t1, t2, w0, wm, w1, k1=None) -> the state after one RK4 step of size h from state
     s, its quaternion normalised; w0, wm, w1 the wind (NED triples) at t, t + h/2, t + h. `k1`, if
-    given, is f at (s, t1, t2, w0) (the truth has computed it)."""
+    given, is f at (s, t1, t2, w0) (the truth has computed it). Plain Python: f is called."""
     h2 = 0.5 * h
     h6 = h / 6.0
 
@@ -54,4 +59,4 @@ def make_rk4_step(f, h: float):
                 w + h6 * (a9 + 2.0 * (b9 + c9) + d9), p + h6 * (a10 + 2.0 * (b10 + c10) + d10),
                 q + h6 * (a11 + 2.0 * (b11 + c11) + d11), r + h6 * (a12 + 2.0 * (b12 + c12) + d12))
 
-    return specialise(rk4_step)
+    return rk4_step

@@ -49,8 +49,8 @@ class SpecialiseError(ValueError):
 def specialise(fn: types.FunctionType):
     """`fn` with its callees inlined and its closure's numbers made constants.
 
-    The result has fn's name, parameters and constant defaults; specialised_source(result) is
-    its source."""
+    The result has fn's name, parameters and constant defaults; specialised_source(fn) is its
+    source."""
     key = _key(fn)
     if key not in _cache:
         if len(_cache) >= _CACHE_SIZE:
@@ -60,6 +60,16 @@ def specialise(fn: types.FunctionType):
 
 
 def _build(fn):
+    module, builtins_used = _module(fn)
+    code = compile(module, f"<specialised {fn.__qualname__}>", "exec")
+    namespace = dict(builtins_used)
+    exec(code, namespace)
+    out = namespace[fn.__name__]
+    out.__doc__ = fn.__doc__
+    return out
+
+
+def _module(fn):
     s = _Specialiser()
     fdef = s.top(fn)
     while True:
@@ -67,19 +77,12 @@ def _build(fn):
         fdef.body = _forward(fdef.body)
         if sum(1 for _ in ast.walk(fdef)) == n:
             break
-    module = _locate(ast.Module(body=[fdef], type_ignores=[]))
-    code = compile(module, f"<specialised {fn.__qualname__}>", "exec")
-    namespace = dict(s.globals)
-    exec(code, namespace)
-    out = namespace[fdef.name]
-    out.__specialised__ = module
-    out.__doc__ = fn.__doc__
-    return out
+    return _locate(ast.Module(body=[fdef], type_ignores=[])), s.globals
 
 
-def specialised_source(f) -> str:
-    """The Python source of a function that specialise() made (for reading it)."""
-    return ast.unparse(f.__specialised__)
+def specialised_source(fn) -> str:
+    """The Python source of specialise(fn) (for reading it; built anew)."""
+    return ast.unparse(_module(fn)[0])
 
 
 # --- a function's source, parsed once per code object ---
@@ -411,6 +414,19 @@ def _instantiate(body, subst, targets):
     return out
 
 
+def _names_read_always(node) -> set[str]:
+    if isinstance(node, ast.IfExp):
+        return _names_read_always(node.test)
+    if isinstance(node, ast.BoolOp):
+        return _names_read_always(node.values[0])
+    if isinstance(node, ast.Name):
+        return {node.id} if isinstance(node.ctx, ast.Load) else set()
+    out = set()
+    for child in ast.iter_child_nodes(node):
+        out |= _names_read_always(child)
+    return out
+
+
 def _names_read(node) -> set[str]:
     return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
 
@@ -469,16 +485,19 @@ def _forward(stmts, live_out=frozenset()):
             continue
         x = st.targets[0].id
         operands = info[i].reads.keys() | {x}
-        for j in range(i + 1, n):
+        safe = _cannot_raise(st.value)     # else it may move only where it is always evaluated,
+        for j in range(i + 1, n):          # past nothing else that may raise (the same exception first)
             if dead[j]:
                 continue
             c = info[j].reads.get(x, 0)
             if c:
-                if c == 1 and x in info[j].head and x not in live_after[j] and _replace(stmts[j], x, st.value):
+                if c == 1 and x not in live_after[j] and \
+                        (x in info[j].head_always and not info[j].raises if not safe else x in info[j].head) \
+                        and _replace(stmts[j], x, st.value):
                     dead[i] = True
                     info[j] = _Stats(stmts[j])
                 break
-            if info[j].writes & operands:
+            if info[j].writes & operands or (not safe and info[j].raises):
                 break
     for i, st in enumerate(stmts):              # and what nobody reads goes, if it cannot raise
         if not dead[i] and isinstance(st, ast.Assign) and isinstance(st.targets[0], ast.Name) \
@@ -508,7 +527,11 @@ class _Stats:
                     self.writes.add(n.id)
         if isinstance(st, ast.AugAssign) and isinstance(st.target, ast.Name):
             self.reads[st.target.id] = self.reads.get(st.target.id, 0) + 1
-        self.head = set().union(*(_names_read(h) for h in _heads(st)))
+        heads = _heads(st)
+        self.head = set().union(*(_names_read(h) for h in heads))
+        # read whatever the values (not in the arms of an `a if c else b` or after an and/or's first)
+        self.head_always = set().union(*(_names_read_always(h) for h in heads))
+        self.raises = not _cannot_raise(st)
 
 
 def _heads(st) -> list:
