@@ -42,7 +42,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
-from check_identical import extract, git                     # noqa: E402
+from check_identical import revision_tree                    # noqa: E402
 from plant.dynamics.equations import make_derivative         # noqa: E402
 from plant.plant import DEFAULT_STEP_S                       # noqa: E402
 from plant.simulate import prepare                           # noqa: E402
@@ -135,10 +135,7 @@ def race(plants: dict, data: dict, seed, step_s: float, duration_s: float, loop:
 
 def compare_with_rev(rev: str, path: str, duration_s: float, repeat: int) -> None:
     try:
-        sha = git("rev-parse", "--verify", rev + "^{commit}")
-        work = os.path.join("/tmp", f"check_identical_{os.getuid()}_plant")
-        os.makedirs(work, exist_ok=True)
-        tree = extract(sha, work)
+        _, tree = revision_tree(rev, os.path.join("/tmp", f"check_identical_{os.getuid()}_plant"))
     except (subprocess.CalledProcessError, FileNotFoundError) as e:
         print(f"bench_plant: cannot extract the tree at {rev!r} with git ({e}); it needs the "
               f"repository's history")

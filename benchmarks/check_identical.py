@@ -74,6 +74,17 @@ def extract(rev_sha: str, work: str) -> str:
     return tree
 
 
+def revision_tree(rev: str, work: str) -> tuple[str, str]:
+    """(rev's full hash, its tree extracted under work); both trees' imports checked.
+    subprocess.CalledProcessError when git does not know rev."""
+    sha = git("rev-parse", "--verify", rev + "^{commit}")
+    os.makedirs(work, exist_ok=True)
+    tree = extract(sha, work)
+    check_imports_from(tree)
+    check_imports_from(ROOT)
+    return sha, tree
+
+
 def check_imports_from(tree: str) -> None:
     """The runs must use `tree`'s packages, not the editable install's."""
     code = "import firmware_emu, plant, protocol; print(firmware_emu.__file__, plant.__file__, protocol.__file__)"
@@ -183,14 +194,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     try:
-        sha = git("rev-parse", "--verify", args.rev + "^{commit}")
+        sha, ref_tree = revision_tree(args.rev, args.work)
     except subprocess.CalledProcessError as e:
         print(f"check_identical: unknown revision {args.rev!r}: {e.stderr.strip()}")
         return 2
-    os.makedirs(args.work, exist_ok=True)
-    ref_tree = extract(sha, args.work)
-    check_imports_from(ref_tree)
-    check_imports_from(ROOT)
     runs = [(name, name, (), False) for name in scenario_names(ref_tree)]
     if not args.no_extras:
         runs += [e if len(e) == 4 else (*e, False) for e in EXTRAS]

@@ -5,7 +5,8 @@ give the same floats, bit for bit.
                                                              [--no-csv] [--work DIR]
 
 REV's tree is extracted with `git archive` (cached, as check_identical.py does) and the same
-fingerprints are computed in a subprocess in each tree (so the two plants never share a process):
+fingerprints (tests/plant/fingerprints.py, the plant's public API only) are computed in a
+subprocess in each tree (so the two plants never share a process):
 - trajectories: every scenario of plant/scenarios and of firmware_emu/scenarios (the working
   tree's files, flown by both), at 20 and 50 ms steps, to its own duration (--duration caps it);
   the thrust is the scenario's schedule plus an offset that changes every 5 steps, truth() is
@@ -34,7 +35,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
-from check_identical import check_imports_from, extract, git       # noqa: E402
+from check_identical import revision_tree       # noqa: E402
 
 VARIANTS = (
     ("", ()),
@@ -52,71 +53,14 @@ VARIANTS = (
     ("+no-ground", ("airship.ground_contact=false", "initial.on_ground=false")),
 )
 
-FINGERPRINT = r"""
-import hashlib, json, math, struct, sys
-import numpy as np
-from plant.config import load_scenario, plant_from_scenario
-from plant.dynamics.equations import make_derivative
-from plant.simulate import prepare
-
-def pack(h, values):
-    for v in values:
-        if isinstance(v, tuple):
-            pack(h, v)
-        elif isinstance(v, bool):
-            h.update(b"T" if v else b"F")
-        else:
-            h.update(struct.pack("<d", v))
-
-def fly(path, step_s, duration_s):
-    run = prepare(path, duration_s, step_s=step_s)
-    p, thrust = run.plant, run.thrust
-    n_end = math.floor(run.duration_s / step_s + 1e-9)
-    h = hashlib.sha256()
-    t1 = t2 = 0.0
-    for k in range(n_end):
-        if k % 5 == 0:
-            a, b = thrust.at(k * step_s + 1e-9 * step_s)
-            off = ((k // 5) % 4) * 0.25 - 0.25
-            t1, t2 = a + off, b - 0.5 * off
-            p.set_thrust(t1, t2)
-        if k % 3 != 2:
-            tr = p.truth()
-            pack(h, [getattr(tr, f) for f in sorted(tr.__dict__)])
-        if k % 11 == 0:
-            p.set_thrust(t1, t2)
-        p.step()
-        pack(h, p.state)
-    return h.hexdigest()
-
-def derivative(path, overrides):
-    setup = plant_from_scenario(load_scenario(path, list(overrides)), None)
-    f = make_derivative(setup.params)
-    rng = np.random.default_rng(12345)
-    h = hashlib.sha256()
-    for i in range(3000):
-        scale = (0.01, 1.0, 10.0)[i % 3]
-        pos = rng.normal(0.0, 12.0, 3)
-        pos[2] = -abs(pos[2]) + rng.normal(0.0, 1.0) if i % 4 else rng.normal(0.0, 0.5)
-        q = rng.normal(0.0, 1.0, 4)
-        q = q / np.linalg.norm(q) if i % 5 else q       # off the unit sphere too, as RK4 stages are
-        vel = rng.normal(0.0, scale, 6)
-        if i % 7 == 0:
-            vel[0] = 0.0                               # u = 0, v = w = 0: the singular cases
-        if i % 13 == 0:
-            vel[1:3] = 0.0
-        s = [*pos.tolist(), *q.tolist(), *vel.tolist()]
-        t1, t2, wx, wy, wz = rng.normal(0.0, 2.0, 5).tolist()
-        aux = {}
-        pack(h, f(s, t1, t2, wx, wy, wz, aux=aux))
-        pack(h, [aux["tether_tension_n"], aux["ground_normal_n"], aux["accel_body"]])
-        pack(h, tuple(float(x) for x in f(np.array(s), t1, t2, wx, wy, wz)))
-    return h.hexdigest()
-
-jobs = json.loads(sys.argv[1])
+# tests/plant/fingerprints.py (public API only), run in each tree on a list of jobs
+FINGERPRINTS = os.path.join(ROOT, "tests", "plant", "fingerprints.py")
+RUN_JOBS = r"""
+import json, sys
+exec(compile(open(sys.argv[1]).read(), sys.argv[1], "exec"))
 out = {}
-for label, kind, args in jobs:
-    out[label] = fly(*args) if kind == "fly" else derivative(*args)
+for label, kind, args in json.loads(sys.argv[2]):
+    out[label] = trajectory_hash(*args) if kind == "fly" else derivative_hash(*args)
 print(json.dumps(out))
 """
 
@@ -132,7 +76,7 @@ def scenario_files() -> list[tuple[str, str]]:
 def fingerprints(tree: str, jobs: list, n_workers: int = 2) -> dict:
     env = dict(os.environ, PYTHONPATH=tree, PYTHONHASHSEED="0")
     chunks = [jobs[i::n_workers] for i in range(n_workers)]
-    procs = [subprocess.Popen([sys.executable, "-c", FINGERPRINT, json.dumps(c)], cwd=tree, env=env,
+    procs = [subprocess.Popen([sys.executable, "-c", RUN_JOBS, FINGERPRINTS, json.dumps(c)], cwd=tree, env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for c in chunks if c]
     out = {}
     for p in procs:
@@ -167,14 +111,10 @@ def main(argv=None) -> int:
         print(f"check_plant_identical: --duration: must be > 0, got {args.duration:g}")
         return 2
     try:
-        sha = git("rev-parse", "--verify", args.rev + "^{commit}")
-    except Exception as e:                # noqa: BLE001 - git's message is the one to show
-        print(f"check_plant_identical: unknown revision {args.rev!r}: {e}")
+        sha, ref_tree = revision_tree(args.rev, args.work)
+    except subprocess.CalledProcessError as e:
+        print(f"check_plant_identical: unknown revision {args.rev!r}: {e.stderr.strip()}")
         return 2
-    os.makedirs(args.work, exist_ok=True)
-    ref_tree = extract(sha, args.work)
-    check_imports_from(ref_tree)
-    check_imports_from(ROOT)
     files = scenario_files()
     if args.only:
         wanted = args.only.split(",")
