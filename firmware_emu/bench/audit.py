@@ -17,7 +17,14 @@ carry counters (IMU seq and tick, MOTORS seq, HEARTBEAT time), so a corrupted pa
 another genuine one inside the horizon is not a practical concern.
 
 The sender's bytes of a packet complete before the receiver can have them (the line's latency
-is >= 0), so taking them lazily at each delivery is enough.
+is >= 0), so the packets sent are claimed lazily, at each delivery, and the horizon counts from
+that claim. The bench also calls `drain()` at every peer slice, so that a receiver that accepts
+nothing for a long time (an outage, a gondola in reset) does not leave the sender's bytes piling
+up on the line: drain parses them and keeps them, unclaimed, for at most the horizon after they
+completed, then keeps only their count. A delivery claims what is left with its own cycle, as
+before; the figures change only for a packet accepted more than `horizon_s` after it was sent
+during such a silence (none on the built-in scenarios: benchmarks/check_identical.py).
+Memory: the packets of the last `horizon_s`, whatever the flight's length.
 """
 from __future__ import annotations
 
@@ -38,25 +45,46 @@ class PacketAudit:
         self._horizon_cycles = int(horizon_s * fcy_hz)
         self._genuine: dict[bytes, deque] = {}        # raw packet -> send cycles not yet matched
         self._order: deque = deque()                  # (cycle, raw) of every packet sent
+        self._unclaimed: deque = deque()              # (completed cycle, raw) not yet claimed
+        self._forgotten = 0                           # unclaimed ones past the horizon
         self.sent = 0
         self.accepted = 0
         self.accepted_genuine = 0
         self.accepted_corrupt = 0
         self.corrupt_examples: list[str] = []          # the first few, as hex, for the summary
 
+    def drain(self) -> None:
+        """Parse what the sender completed by now, unclaimed (a slice's housekeeping; it
+        changes no figure, see the module's doc)."""
+        now = self._now_cycle()
+        data = self._source.take(now)
+        unclaimed = self._unclaimed
+        if data:
+            for p in self._parser.feed(data):
+                unclaimed.append((now, p.raw))
+        horizon = now - self._horizon_cycles
+        while unclaimed and unclaimed[0][0] < horizon:
+            unclaimed.popleft()
+            self._forgotten += 1
+
     def _take_source(self) -> None:
         now = self._now_cycle()
         data = self._source.take(now)
+        unclaimed = self._unclaimed
         if data:
-            genuine, order = self._genuine, self._order
             for p in self._parser.feed(data):
-                raw = p.raw
+                unclaimed.append((now, p.raw))
+        if unclaimed or self._forgotten:
+            genuine, order = self._genuine, self._order
+            for _, raw in unclaimed:
                 q = genuine.get(raw)
                 if q is None:
                     q = genuine[raw] = deque()
                 q.append(now)
                 order.append((now, raw))
-                self.sent += 1
+            self.sent += len(unclaimed) + self._forgotten
+            unclaimed.clear()
+            self._forgotten = 0
         # forget what is too old to still be on its way (bounded memory on long runs)
         order, horizon = self._order, now - self._horizon_cycles
         while order and order[0][0] < horizon:

@@ -234,6 +234,7 @@ class Bench:
             if pacer.start_wall is None:
                 pacer.start(self.now_s)
         slot = self.slot
+        audits = list(self.audits.values())
         while True:
             now = sched.now
             if end is not None and now >= end:
@@ -251,6 +252,8 @@ class Bench:
             if nxt == self._next_slice:
                 if slot is not None:
                     slot.service(nxt)
+                for audit in audits:        # on the slice grid, whatever the pacing
+                    audit.drain()
                 self._next_slice += self.slice_cycles
             if nxt == next_pace:
                 for s in self.services:

@@ -5,7 +5,8 @@ The ground end is the peer `--peer` names (registry.py; `auto`: the ground stati
 the scenario has a `[groundstation]` section, else the scripted peer). `--out DIR` gets:
 
     summary.json        what the run did (summary.py, bench.summary)
-    truth.csv           the plant's truth and the references in force at 10 Hz (truth_record.py)
+    truth.csv           the plant's truth and the references in force at 10 Hz (truth_record.py),
+                        streamed there as the run goes
     flight.log          the ground station's flight log (protocol.log records: every packet
                         received and sent, a CONTROL record per controller sample, notes)
     imu.csv gps.csv camera.csv control.csv     that log's CSV export (groundstation's)
@@ -119,8 +120,10 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             if log is not None:
                 log.close()
             raise
-    truth = TruthRecord(bench.errors.references)
-    bench.lockstep.recorders.append(truth.record)
+    truth = None
+    if out_dir:     # streamed to truth.csv as the run goes (memory flat in the flight's length)
+        truth = TruthRecord(bench.errors.references, path=os.path.join(out_dir, "truth.csv"))
+        bench.lockstep.recorders.append(truth.record)
     pacer = Pacer(speed=speed) if realtime else None
     # Ctrl-C from here on stops the run at the next slice and still writes the outputs of what
     # ran (a second one while they are written is ignored: they would be left half-written);
@@ -145,6 +148,8 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                 summary["error"] = str(failure)
         finally:
             bench.close()
+            if truth is not None:
+                truth.close()
             if log is not None:
                 if bench.peer is not None and hasattr(bench.peer, "core"):
                     bench.peer.core.stop_logging()
@@ -166,18 +171,22 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
 
 def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bool,
                   title: str = "") -> dict:
-    """truth.csv, and from the flight log the CSV export and the plots; returns what was written
-    (names relative to out_dir) and any damage the export reported."""
+    """truth.csv (streamed there by `truth` as the run went, or written now from a record that
+    kept its rows), and from the flight log the CSV export and the plots; returns what was
+    written (names relative to out_dir) and any damage the export reported."""
     files = ["summary.json", "truth.csv"]
-    truth.write_csv(os.path.join(out_dir, "truth.csv"))
+    truth_path = os.path.join(out_dir, "truth.csv")
+    if truth.rows is not None:
+        truth.write_csv(truth_path)
+    truth.close()
     plot_files: list[str] = []
     damage: list[str] = []
     plots_dir = os.path.join(out_dir, PLOTS_DIR)
     if with_log:
         from groundstation.flightlog.csv_export import export_csv
-        from groundstation.flightlog.replay import replay_log
+        from groundstation.flightlog.replay import LogReplay
         log_path = os.path.join(out_dir, FLIGHT_LOG)
-        data = replay_log(log_path)
+        data = LogReplay(log_path)      # streamed: one pass for the export, one for the plots
         report = export_csv(log_path, out_dir, data=data)
         damage = list(report.damage)
         files += [FLIGHT_LOG] + [os.path.basename(p) for p in report.files]
@@ -185,9 +194,9 @@ def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bo
             from groundstation.flightlog.plots import plot_log
             plot_files += [os.path.basename(p) for p in plot_log(log_path, plots_dir, data=data)]
     if plots and with_log:
-        from .truth_plot import plot_truth
+        from .truth_plot import plot_truth_csv
         plot_files.append(os.path.basename(
-            plot_truth(truth.rows, os.path.join(plots_dir, "truth_vs_reference.png"), title)))
+            plot_truth_csv(truth_path, os.path.join(plots_dir, "truth_vs_reference.png"), title)))
     return {"files": files, "plots": plot_files, "log_damage": damage}
 
 

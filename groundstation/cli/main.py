@@ -175,7 +175,7 @@ def plot(argv: list[str]) -> int:
 
 
 def _write_from_log(command: str, log: str, out_dir: str, write):
-    """`write(log, out_dir, data=...)`'s result and the log's FlightData, or None after one line
+    """`write(log, out_dir, data=...)`'s result and the log's LogReplay, or None after one line
     saying why not: an unreadable log, a file that is not a flight log (what --log refuses too:
     nothing to write), or a failure to write into `out_dir` (the log was read by then)."""
     from groundstation.flightlog.replay import NotAFlightLog
@@ -192,10 +192,11 @@ def _write_from_log(command: str, log: str, out_dir: str, write):
 
 
 def _read_log(command: str, path: str):
-    """The log's FlightData, or None after saying why it cannot be read."""
-    from groundstation.flightlog.replay import replay_log
+    """The log as a LogReplay (read as the export or the plots go, never whole), or None
+    after saying why it cannot be read."""
+    from groundstation.flightlog.replay import LogReplay
     try:
-        return replay_log(path)
+        return LogReplay(path)
     except OSError as exc:
         _cannot(command, "read", exc, path)
         return None

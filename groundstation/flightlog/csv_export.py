@@ -17,15 +17,15 @@ import csv
 import math
 import os
 from dataclasses import dataclass, field
-from typing import Any, Iterable
+from typing import Any
 
 from protocol.camera import TRACK
 from protocol.control_record import CONTROL, CONTROL_FLAGS
 from protocol.link import GPS, IMU
-from protocol.sigframe import Packet
 
 from groundstation.core.snapshot import estimated_thrust_n
-from groundstation.flightlog.replay import FlightData, replay_log
+from groundstation.flightlog.external_sort import ExternalSort
+from groundstation.flightlog.replay import FlightData, LogReplay
 
 IMU_CALIBRATED = (
     ("accel_x", "m/s^2", "accel_x_mps2"), ("accel_y", "m/s^2", "accel_y_mps2"),
@@ -57,74 +57,117 @@ class ExportReport:
 
 
 def export_csv(log_path: str | os.PathLike, out_dir: str | os.PathLike,
-               data: FlightData | None = None) -> ExportReport:
-    """Write the four CSV files into out_dir (created if needed).
+               data: FlightData | LogReplay | None = None) -> ExportReport:
+    """Write the four CSV files into out_dir (created if needed), in one streaming pass over
+    the log (`data`: a LogReplay or a FlightData already read; default LogReplay(log_path)).
 
-    NotAFlightLog if log_path is not a flight log (nothing written); OSError (with the
-    filename) if the log cannot be read or a CSV file cannot be written.
+    NotAFlightLog if log_path is not a flight log (nothing written: such a file yields no
+    event, and the files are opened at the first one); OSError (with the filename) if the log
+    cannot be read or a CSV file cannot be written.
+
+    Memory: the rows are written as the log is read; control.csv's rows are put in time order
+    through an ExternalSort (at most its run of rows in memory), and its MOTORS rows' thrust is
+    computed at the end, with the mixer of the configuration in force at the end of the log
+    (what the whole-log export always used).
     """
-    if data is None:
-        data = replay_log(log_path)
-    data.require_flight_log(log_path)
-    os.makedirs(out_dir, exist_ok=True)
-    report = ExportReport(damage=data.damage())
-    mixer = data.config.mixer
-
-    def write(name: str, header: list[str], rows: Iterable[list[Any]]) -> None:
-        path = os.path.join(os.fspath(out_dir), name)
-        count = 0
-        with open(path, "w", newline="", encoding="utf-8") as f:
-            w = csv.writer(f)
-            w.writerow(header)
-            for row in rows:
-                w.writerow([_cell(v) for v in row])
-                count += 1
-        report.files[path] = count
-
-    write("imu.csv",
-          ["t [s]"] + _raw_header(IMU.layout.fields) + [_h(n, u) for n, u, _ in IMU_CALIBRATED],
-          ([r.t_s] + [p.fields[f.name] for f in IMU.layout.fields]
-           + [getattr(r, a) for _, _, a in IMU_CALIBRATED] for p, r in data.imu))
-    write("gps.csv",
-          ["t [s]"] + _raw_header(GPS.layout.fields) + [_h(n, u) for n, u, _ in GPS_CALIBRATED],
-          ([r.t_s] + [p.fields[f.name] for f in GPS.layout.fields]
-           + [getattr(r, a) for _, _, a in GPS_CALIBRATED] for p, r in data.gps))
-    write("camera.csv",
-          ["t [s]"] + _raw_header(TRACK.layout.fields)
-          + [_h(n, u) for n, u, _ in CAMERA_CALIBRATED],
-          ([r.t_s] + [p.fields[f.name] for f in TRACK.layout.fields]
-           + [getattr(r, a) for _, _, a in CAMERA_CALIBRATED] for p, r in data.camera))
-
+    source = data if data is not None else LogReplay(log_path)
+    files = _CsvFiles(out_dir)
     control_fields = [f for f in CONTROL.fields if f.name != "flags"]
-    header = (["t [s]", _h("record", "")] + [_h(f.name, f.unit) for f in control_fields]
-              + ["flags [hex]"] + [_h(flag, "0/1") for flag in CONTROL_FLAGS]
-              + [_h(n, u) for n, u in UPLINK_COLUMNS]
-              + ["motor1_thrust [N]", "motor2_thrust [N]"])
+    headers = {
+        "imu.csv": ["t [s]"] + _raw_header(IMU.layout.fields)
+        + [_h(n, u) for n, u, _ in IMU_CALIBRATED],
+        "gps.csv": ["t [s]"] + _raw_header(GPS.layout.fields)
+        + [_h(n, u) for n, u, _ in GPS_CALIBRATED],
+        "camera.csv": ["t [s]"] + _raw_header(TRACK.layout.fields)
+        + [_h(n, u) for n, u, _ in CAMERA_CALIBRATED],
+        "control.csv": (["t [s]", _h("record", "")] + [_h(f.name, f.unit) for f in control_fields]
+                        + ["flags [hex]"] + [_h(flag, "0/1") for flag in CONTROL_FLAGS]
+                        + [_h(n, u) for n, u in UPLINK_COLUMNS]
+                        + ["motor1_thrust [N]", "motor2_thrust [N]"]),
+    }
+    packet_files = {"imu": ("imu.csv", IMU.layout.fields, IMU_CALIBRATED),
+                    "gps": ("gps.csv", GPS.layout.fields, GPS_CALIBRATED),
+                    "camera": ("camera.csv", TRACK.layout.fields, CAMERA_CALIBRATED)}
     blank_control = [None] * (len(control_fields) + 1 + len(CONTROL_FLAGS))
+    blank_uplink = [None] * len(UPLINK_COLUMNS)
+    # control.csv: CONTROL samples and the packets sent, by time; within one instant the
+    # logged order is kept per kind, and a sample comes before the MOTORS packet it caused (the
+    # core samples, then sends): the key (t, kind, index) is that stable order
+    control = ExternalSort()
+    index = 0
+    try:
+        for kind, t, a, b in source.events():
+            if not files.opened:
+                files.open(headers)
+            if kind in packet_files:
+                name, raw_fields, calibrated = packet_files[kind]
+                files.row(name, [t] + [a.fields[f.name] for f in raw_fields]
+                          + [getattr(b, attr) for _, _, attr in calibrated])
+            elif kind == "control":
+                flags = a["flags"]
+                cells = [_cell(v) for v in
+                         [t, "CONTROL"] + [a[f.name] for f in control_fields]
+                         + [f"0x{flags:04x}"] + [(flags >> i) & 1 for i in range(len(CONTROL_FLAGS))]
+                         + blank_uplink]
+                control.add((t, 0, index), (cells, None))
+                index += 1
+            elif kind == "uplink":
+                cells = [_cell(v) for v in
+                         [t, a.name] + blank_control + [a.fields.get(n) for n, _ in UPLINK_COLUMNS]]
+                permille = ((a.fields["motor1_permille"], a.fields["motor2_permille"])
+                            if a.name == "MOTORS" else None)
+                control.add((t, 1, index), (cells, permille))
+                index += 1
+        source.require_flight_log(log_path)
+        if not files.opened:
+            files.open(headers)         # a log with no packet in it: the files, headers only
+        mixer = source.config.mixer
+        for _, (cells, permille) in control:
+            thrust = ["", ""] if permille is None else \
+                [_cell(estimated_thrust_n(permille[0], mixer)), _cell(estimated_thrust_n(permille[1], mixer))]
+            files.cells("control.csv", cells + thrust)
+        return ExportReport(files=files.close(), damage=source.damage())
+    finally:
+        control.close()
+        files.abort()
 
-    def control_rows() -> Iterable[list[Any]]:
-        events: list[tuple[float, int, Any]] = [(c["t_log_s"], 0, c) for c in data.control]
-        events += [(t, 1, p) for t, p in data.uplink]
-        # stable sort by time: within one instant the logged order is kept per kind, and a
-        # sample comes before the MOTORS packet it caused (the core samples, then sends)
-        events.sort(key=lambda e: (e[0], e[1]))
-        for t, kind, item in events:
-            if kind == 0:
-                flags = item["flags"]
-                yield ([t, "CONTROL"] + [item[f.name] for f in control_fields]
-                       + [f"0x{flags:04x}"] + [(flags >> i) & 1 for i in range(len(CONTROL_FLAGS))]
-                       + [None] * len(UPLINK_COLUMNS) + [None, None])
-            else:
-                p: Packet = item
-                values = [p.fields.get(n) for n, _ in UPLINK_COLUMNS]
-                thrust = [None, None]
-                if p.name == "MOTORS":
-                    thrust = [estimated_thrust_n(p.fields["motor1_permille"], mixer),
-                              estimated_thrust_n(p.fields["motor2_permille"], mixer)]
-                yield [t, p.name] + blank_control + values + thrust
 
-    write("control.csv", header, control_rows())
-    return report
+class _CsvFiles:
+    """The four CSV files, opened together when the first row is due, rows counted."""
+
+    def __init__(self, out_dir: str | os.PathLike):
+        self.out_dir = os.fspath(out_dir)
+        self.opened = False
+        self._files: dict[str, Any] = {}
+        self._writers: dict[str, Any] = {}
+        self._counts: dict[str, int] = {}
+
+    def open(self, headers: dict[str, list[str]]) -> None:
+        os.makedirs(self.out_dir, exist_ok=True)
+        self.opened = True
+        for name, header in headers.items():
+            f = self._files[name] = open(os.path.join(self.out_dir, name), "w", newline="",
+                                         encoding="utf-8")
+            w = self._writers[name] = csv.writer(f)
+            w.writerow(header)
+            self._counts[name] = 0
+
+    def row(self, name: str, values: list[Any]) -> None:
+        self.cells(name, [_cell(v) for v in values])
+
+    def cells(self, name: str, cells: list[Any]) -> None:
+        self._writers[name].writerow(cells)
+        self._counts[name] += 1
+
+    def close(self) -> dict[str, int]:
+        """Close every file; path -> data rows (imu, gps, camera, control)."""
+        for f in self._files.values():
+            f.close()
+        return {os.path.join(self.out_dir, name): n for name, n in self._counts.items()}
+
+    def abort(self) -> None:
+        for f in self._files.values():
+            f.close()
 
 
 def _h(name: str, unit: str) -> str:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import os
+from array import array
 
 import matplotlib
 
@@ -23,7 +24,7 @@ matplotlib.use("Agg")  # files only: no display is needed or wanted
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
 from groundstation.core.snapshot import estimated_thrust_n  # noqa: E402
-from groundstation.flightlog.replay import FlightData, replay_log  # noqa: E402
+from groundstation.flightlog.replay import FlightData, LogReplay  # noqa: E402
 
 PLOT_NAMES = ("gps_position", "camera_position", "gps_velocity", "camera_velocity",
               "acceleration", "yaw_rate", "heading", "wind", "pitch_roll", "motor_thrust",
@@ -31,25 +32,22 @@ PLOT_NAMES = ("gps_position", "camera_position", "gps_velocity", "camera_velocit
 
 
 def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
-             data: FlightData | None = None, dpi: int = 100) -> list[str]:
+             data: FlightData | LogReplay | None = None, dpi: int = 100) -> list[str]:
     """Draw every graph into out_dir; returns the paths written, in PLOT_NAMES order.
 
-    NotAFlightLog if log_path is not a flight log (nothing written).
+    One streaming pass over the log (`data`: a LogReplay or a FlightData already read; default
+    LogReplay(log_path)) keeps only the values drawn, as float columns (8 bytes a value), not
+    the packets. NotAFlightLog if log_path is not a flight log (nothing written).
     """
-    if data is None:
-        data = replay_log(log_path)
-    data.require_flight_log(log_path)
+    source = data if data is not None else LogReplay(log_path)
+    imu, gps, cam, control, motors = _columns(source)
+    source.require_flight_log(log_path)
     os.makedirs(out_dir, exist_ok=True)
-    imu = [r for _, r in data.imu]
-    gps = [r for _, r in data.gps]
-    cam = [r for _, r in data.camera]
-    control = data.control
-    motors = [(t, p) for t, p in data.uplink if p.name == "MOTORS"]
-    mixer = data.config.mixer
+    mixer = source.config.mixer
     paths = []
 
     def series(rows, attr):
-        return [r.t_s for r in rows], [_nan(getattr(r, attr)) for r in rows]
+        return rows["t_s"], rows[attr]
 
     def save(name: str, fig) -> None:
         path = os.path.join(os.fspath(out_dir), f"{name}.png")
@@ -67,7 +65,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
 
     lines("gps_position", "Position (GPS, local axes about the anchor)", "m", gps,
           [("north_m", "north"), ("east_m", "east"), ("down_m", "down")], "GPS packets")
-    cam_valid = [r for r in cam if r.valid]
+    cam_valid = cam
     lines("camera_position", "Position (camera tracker, camera axes)", "m", cam_valid,
           [("x_m", "x"), ("y_m", "y")], "camera fixes")
     lines("gps_velocity", "Velocity (GPS)", "m/s", gps,
@@ -83,8 +81,8 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(*series(imu, "compass_deg"), label="heading (compass)", linewidth=1)
     if control:
-        ax.step([c["t_s"] for c in control], [c["heading_ref_deg"] for c in control],
-                where="post", label="reference", linewidth=1)
+        ax.step(control["t_s"], control["heading_ref_deg"], where="post", label="reference",
+                linewidth=1)
     _finish(ax, "Heading", "deg", imu, "IMU packets")
     save("heading", fig)
 
@@ -99,12 +97,13 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
           [("pitch_deg", "pitch"), ("roll_deg", "roll")], "IMU packets")
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    t_m = [t for t, _ in motors]
+    t_m = motors["t_s"]
     for i, label in ((1, "motor 1 (port)"), (2, "motor 2 (starboard)")):
-        ax1.step(t_m, [p.fields[f"motor{i}_permille"] / 10.0 for _, p in motors], where="post",
+        permille = motors[f"motor{i}_permille"]
+        ax1.step(t_m, array("d", (v / 10.0 for v in permille)), where="post",
                  label=f"{label} commanded", linewidth=1)
-        ax2.step(t_m, [estimated_thrust_n(p.fields[f"motor{i}_permille"], mixer)
-                       for _, p in motors], where="post", label=label, linewidth=1)
+        ax2.step(t_m, array("d", (estimated_thrust_n(int(v), mixer) for v in permille)),
+                 where="post", label=label, linewidth=1)
     if imu:
         ax1.plot(*series(imu, "motor1_applied_pct"), ":", linewidth=1, label="motor 1 applied")
         ax1.plot(*series(imu, "motor2_applied_pct"), ":", linewidth=1, label="motor 2 applied")
@@ -114,11 +113,9 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
 
     fig, ax = plt.subplots(figsize=(6, 6))
     if cam_valid:
-        ax.plot([r.x_m for r in cam_valid], [r.y_m for r in cam_valid], linewidth=1,
-                label="camera (x, y)")
+        ax.plot(cam_valid["x_m"], cam_valid["y_m"], linewidth=1, label="camera (x, y)")
     if gps:
-        ax.plot([r.north_m for r in gps], [r.east_m for r in gps], linewidth=1,
-                label="GPS (north, east)")
+        ax.plot(gps["north_m"], gps["east_m"], linewidth=1, label="GPS (north, east)")
     ax.plot([0], [0], "k+", markersize=12, label="anchor")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x / north [m]")
@@ -145,5 +142,42 @@ def _finish(ax, title, ylabel, rows, empty_what) -> None:
         ax.text(0.5, 0.5, f"no {empty_what} in this log", transform=ax.transAxes, ha="center")
 
 
-def _nan(value):
-    return math.nan if value is None else value
+class _Columns(dict):
+    """Named float columns of one series (a missing value is NaN); true when it has rows."""
+
+    def __init__(self, names):
+        super().__init__((n, array("d")) for n in ("t_s",) + names)
+        self._appends = [c.append for c in self.values()]
+
+    def add(self, values) -> None:
+        for put, v in zip(self._appends, values):
+            put(math.nan if v is None else v)
+
+    def __bool__(self) -> bool:
+        return len(self["t_s"]) > 0
+
+
+IMU_DRAWN = ("accel_x_mps2", "accel_y_mps2", "yaw_rate_dps", "compass_deg", "wind_speed_mps",
+             "wind_from_deg", "pitch_deg", "roll_deg", "motor1_applied_pct", "motor2_applied_pct")
+GPS_DRAWN = ("north_m", "east_m", "down_m", "vel_north_mps", "vel_east_mps", "vel_down_mps")
+CAMERA_DRAWN = ("x_m", "y_m", "vx_mps", "vy_mps")
+
+
+def _columns(source):
+    """One pass over the log's events: the values the graphs draw, and nothing else."""
+    imu, gps, cam = _Columns(IMU_DRAWN), _Columns(GPS_DRAWN), _Columns(CAMERA_DRAWN)
+    control = _Columns(("heading_ref_deg",))
+    motors = _Columns(("motor1_permille", "motor2_permille"))
+    readings = {"imu": (imu, IMU_DRAWN), "gps": (gps, GPS_DRAWN)}
+    for kind, t, a, r in source.events():
+        if kind in readings:
+            cols, names = readings[kind]
+            cols.add([r.t_s] + [getattr(r, n) for n in names])
+        elif kind == "camera":
+            if r.valid:
+                cam.add([r.t_s] + [getattr(r, n) for n in CAMERA_DRAWN])
+        elif kind == "control":
+            control.add((a["t_s"], a["heading_ref_deg"]))
+        elif kind == "uplink" and a.name == "MOTORS":
+            motors.add((t, a.fields["motor1_permille"], a.fields["motor2_permille"]))
+    return imu, gps, cam, control, motors

@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Iterator
 
 from protocol.camera import CameraParser
 from protocol.control_record import decode_control
@@ -33,19 +33,11 @@ class NotAFlightLog(ValueError):
     """The file holds nothing a flight log would: no log header and no intact record."""
 
 
-@dataclass
-class FlightData:
-    """Everything a log holds, in arrival order per stream. Times in seconds."""
+class _LogStatus:
+    """What a pass over a log found out about the file itself (`report`, `port_stats`)."""
 
-    config: GroundStationConfig
-    imu: list[tuple[Packet, ImuReading]] = field(default_factory=list)
-    gps: list[tuple[Packet, GpsReading]] = field(default_factory=list)
-    camera: list[tuple[Packet, CameraReading]] = field(default_factory=list)
-    uplink: list[tuple[float, Packet]] = field(default_factory=list)
-    control: list[dict[str, Any]] = field(default_factory=list)   # CONTROL fields + "t_log_s"
-    notes: list[tuple[float, str]] = field(default_factory=list)
-    report: dict[str, Any] = field(default_factory=dict)
-    port_stats: dict[str, dict[str, Any]] = field(default_factory=dict)
+    report: dict[str, Any]
+    port_stats: dict[str, dict[str, Any]]
 
     def not_a_flight_log(self) -> str | None:
         """Why this file is not a flight log, or None if it is one (however damaged).
@@ -101,60 +93,141 @@ class FlightData:
         return lines
 
 
+@dataclass
+class FlightData(_LogStatus):
+    """Everything a log holds, in arrival order per stream, in memory. Times in seconds."""
+
+    config: GroundStationConfig
+    imu: list[tuple[Packet, ImuReading]] = field(default_factory=list)
+    gps: list[tuple[Packet, GpsReading]] = field(default_factory=list)
+    camera: list[tuple[Packet, CameraReading]] = field(default_factory=list)
+    uplink: list[tuple[float, Packet]] = field(default_factory=list)
+    control: list[dict[str, Any]] = field(default_factory=list)   # CONTROL fields + "t_log_s"
+    notes: list[tuple[float, str]] = field(default_factory=list)
+    report: dict[str, Any] = field(default_factory=dict)
+    port_stats: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def events(self) -> Iterator[tuple]:
+        """The same events as LogReplay.events(), from memory: in order within each kind (the
+        kinds one after another, which is all the export and the plots rely on)."""
+        for p, r in self.imu:
+            yield "imu", r.t_s, p, r
+        for p, r in self.gps:
+            yield "gps", r.t_s, p, r
+        for p, r in self.camera:
+            yield "camera", r.t_s, p, r
+        for t, p in self.uplink:
+            yield "uplink", t, p, None
+        for c in self.control:
+            yield "control", c["t_log_s"], c, None
+        for t, text in self.notes:
+            yield "note", t, text, None
+
+
+class LogReplay(_LogStatus):
+    """A log read back as a stream of events, holding none of them: what the CSV export and the
+    plots read, so that their memory does not grow with the flight's length.
+
+        replay = LogReplay(path)
+        for kind, t_s, a, b in replay.events():   # one pass over the file per call
+            ...
+        replay.config, replay.report, replay.port_stats, replay.damage()   # after a pass
+
+    Events, in log order: ("imu" | "gps" | "camera", t_s, packet, reading), ("uplink", t_s,
+    packet, None), ("control", t_s, CONTROL fields + "t_log_s", None), ("note", t_s, text,
+    None). `config` is the configuration in force at the end of the pass (the last `log_start`
+    note's), unless one was given. The file is opened here once, so that a log that cannot be
+    read is refused before anything is written.
+    """
+
+    def __init__(self, path: str | os.PathLike | bytes,
+                 config: GroundStationConfig | None = None) -> None:
+        if isinstance(path, (str, os.PathLike)):
+            open(path, "rb").close()
+        self.path = path
+        self._given = config
+        self.config = config or GroundStationConfig()
+        self.report: dict[str, Any] = {}
+        self.port_stats: dict[str, dict[str, Any]] = {}
+
+    def events(self) -> Iterator[tuple]:
+        reader = LogReader(self.path)
+        parsers = {1: LinkParser("down"), 2: LinkParser("up"), 3: CameraParser()}
+        config = self._given or GroundStationConfig()
+        cal = Calibration(config.calibration)
+        tether_m = config.tether_length_m
+        fixed_config = self._given is not None
+        last_t = {1: 0.0, 2: 0.0, 3: 0.0}
+
+        def take(sid: int, packets: list[Packet], t_s: float) -> Iterator[tuple]:
+            for p in packets:
+                if sid == 1 and p.name == "IMU":
+                    yield "imu", t_s, p, imu_reading(p.fields, t_s, cal)
+                elif sid == 1:
+                    yield "gps", t_s, p, gps_reading(p.fields, t_s, cal)
+                elif sid == 3:
+                    yield "camera", t_s, p, camera_reading(p.fields, t_s, cal, tether_m,
+                                                           config.camera_height_m)
+                else:
+                    yield "uplink", t_s, p, None
+
+        for record in reader:
+            t_s = record.t_us / 1e6
+            sid = record.stream_id
+            if sid in parsers:
+                last_t[sid] = t_s
+                packets = parsers[sid].feed(record.data)
+                if packets:
+                    yield from take(sid, packets, t_s)
+            elif sid == 4:
+                try:
+                    fields = decode_control(record.data)
+                except ValueError:
+                    continue        # a control record of the wrong size: not ours to guess at
+                fields["t_log_s"] = t_s
+                yield "control", t_s, fields, None
+            elif sid == 5:
+                text = record.data.decode("utf-8", errors="replace")
+                yield "note", t_s, text, None
+                event = _event(text)
+                if event is None:
+                    continue
+                if event.get("event") == "log_start" and not fixed_config:
+                    logged = _config_from_note(event.get("config"))
+                    if logged is not None:
+                        config = self.config = logged
+                        cal = Calibration(logged.calibration)
+                    tether_m = float(event.get("tether_length_m", config.tether_length_m))
+                elif event.get("event") == "tether_length":
+                    tether_m = float(event["tether_length_m"])
+        port_stats = {}
+        for sid, name in ((1, "radio-down"), (2, "radio-up"), (3, "camera")):
+            yield from take(sid, parsers[sid].finish(), last_t[sid])
+            port_stats[name] = parsers[sid].stats
+        self.config = config
+        self.port_stats = port_stats
+        self.report = reader.report or {}
+
+
 def replay_log(path: str | os.PathLike | bytes,
                config: GroundStationConfig | None = None) -> FlightData:
-    """Decode a log. `config` overrides the one the log recorded."""
-    reader = LogReader(path)
-    parsers = {1: LinkParser("down"), 2: LinkParser("up"), 3: CameraParser()}
-    data = FlightData(config=config or GroundStationConfig())
-    cal = Calibration(data.config.calibration)
-    tether_m = data.config.tether_length_m
-    fixed_config = config is not None
-    last_t = {1: 0.0, 2: 0.0, 3: 0.0}
-
-    def take(sid: int, packets: list[Packet], t_s: float) -> None:
-        for p in packets:
-            if sid == 1 and p.name == "IMU":
-                data.imu.append((p, imu_reading(p.fields, t_s, cal)))
-            elif sid == 1:
-                data.gps.append((p, gps_reading(p.fields, t_s, cal)))
-            elif sid == 3:
-                data.camera.append((p, camera_reading(p.fields, t_s, cal, tether_m,
-                                                      data.config.camera_height_m)))
-            else:
-                data.uplink.append((t_s, p))
-
-    for record in reader:
-        t_s = record.t_us / 1e6
-        sid = record.stream_id
-        if sid in parsers:
-            last_t[sid] = t_s
-            take(sid, parsers[sid].feed(record.data), t_s)
-        elif sid == 4:
-            try:
-                fields = decode_control(record.data)
-            except ValueError:
-                continue        # a control record of the wrong size: not ours to guess at
-            fields["t_log_s"] = t_s
-            data.control.append(fields)
-        elif sid == 5:
-            text = record.data.decode("utf-8", errors="replace")
-            data.notes.append((t_s, text))
-            event = _event(text)
-            if event is None:
-                continue
-            if event.get("event") == "log_start" and not fixed_config:
-                logged = _config_from_note(event.get("config"))
-                if logged is not None:
-                    data.config = logged
-                    cal = Calibration(logged.calibration)
-                tether_m = float(event.get("tether_length_m", data.config.tether_length_m))
-            elif event.get("event") == "tether_length":
-                tether_m = float(event["tether_length_m"])
-    for sid, name in ((1, "radio-down"), (2, "radio-up"), (3, "camera")):
-        take(sid, parsers[sid].finish(), last_t[sid])
-        data.port_stats[name] = parsers[sid].stats
-    data.report = reader.report or {}
+    """Decode a whole log into memory (FlightData). `config` overrides the one the log
+    recorded. The export and the plots stream instead (LogReplay)."""
+    replay = LogReplay(path, config)
+    data = FlightData(config=replay.config)
+    lists = {"imu": data.imu, "gps": data.gps, "camera": data.camera}
+    for kind, t_s, a, b in replay.events():
+        if kind in lists:
+            lists[kind].append((a, b))
+        elif kind == "uplink":
+            data.uplink.append((t_s, a))
+        elif kind == "control":
+            data.control.append(a)
+        else:
+            data.notes.append((t_s, a))
+    data.config = replay.config
+    data.port_stats = replay.port_stats
+    data.report = replay.report
     return data
 
 

@@ -119,7 +119,7 @@ class ScriptedPeer:
         self.camera = camera_proto.CameraParser()
         self.keep_packets = keep_packets
         self.received: list = []                 # (t_s, "radio"|"camera", Packet) if keep_packets
-        self.sent: list = []                     # (t_s, command) of every packet sent
+        self.sent: dict[str, int] = {}           # command -> packets sent (a count: flat memory)
         self.last_imu: dict | None = None
         self.last_gps: dict | None = None
         self.last_track: dict | None = None
@@ -154,7 +154,7 @@ class ScriptedPeer:
             self._next += 1
             if e.command == "SILENCE":
                 self._repeats.clear()
-                self.sent.append((t_s, "SILENCE"))
+                self._count_sent("SILENCE")
             elif e.repeat_hz > 0:
                 self._repeats[e.command] = [e, e.at_s, 0]
             else:
@@ -175,8 +175,11 @@ class ScriptedPeer:
                 rep[2] = n
         return bytes(out)
 
+    def _count_sent(self, command: str) -> None:
+        self.sent[command] = self.sent.get(command, 0) + 1
+
     def _packet(self, e: ScriptEntry, t_s: float) -> bytes:
-        self.sent.append((t_s, e.command))
+        self._count_sent(e.command)
         if e.command == "RAW":
             return e.raw
         seq = self._seq.get(e.command, 0)
@@ -192,9 +195,6 @@ class ScriptedPeer:
         return {"radio": self.radio.stats, "camera": self.camera.stats}
 
     def stats(self) -> dict:
-        counts: dict[str, int] = {}
-        for _, c in self.sent:
-            counts[c] = counts.get(c, 0) + 1
-        return {"kind": "scripted", "sent": counts, "imu_packets": self.imu_packets,
+        return {"kind": "scripted", "sent": dict(self.sent), "imu_packets": self.imu_packets,
                 "gps_packets": self.gps_packets, "track_packets": self.track_packets,
                 "last_imu": self.last_imu}
