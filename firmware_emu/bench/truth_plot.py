@@ -16,6 +16,8 @@ matplotlib.use("Agg")  # files only
 
 import matplotlib.pyplot as plt  # noqa: E402
 
+from groundstation.flightlog.plots import save_figure  # noqa: E402
+
 from .truth_record import read_truth_columns  # noqa: E402
 
 __all__ = ["plot_truth", "plot_truth_csv"]
@@ -84,7 +86,5 @@ def plot_truth(cols, path: str | os.PathLike, title: str = "") -> str:
     ax.legend(loc="best", fontsize=8)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save_figure(fig, os.fspath(path), 100)
     return os.fspath(path)

@@ -13,6 +13,7 @@ all raises `NotAFlightLog` before anything is written.
 """
 from __future__ import annotations
 
+import gc
 import math
 import os
 from array import array
@@ -51,9 +52,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
 
     def save(name: str, fig) -> None:
         path = os.path.join(os.fspath(out_dir), f"{name}.png")
-        fig.tight_layout()
-        fig.savefig(path, dpi=dpi)
-        plt.close(fig)
+        save_figure(fig, path, dpi)
         paths.append(path)
 
     def lines(name, title, ylabel, rows, attrs_labels, empty_what):
@@ -128,6 +127,23 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
                 ha="center")
     save("ground_track", fig)
     return paths
+
+
+#: Agg draws a line of more vertices than this in pieces of this many: its rasteriser keeps a
+#: cell for every pixel a line crosses, so one noisy line of N points takes memory in
+#: proportion to N (about 50 MB for 30 000 IMU samples, 10 minutes at 50 Hz). Lines up to this
+#: length are drawn as one path, exactly as before; a longer one's pieces meet at a shared
+#: vertex (a difference at the joins only, on flights over 10.9 minutes at 50 Hz).
+AGG_CHUNK_VERTICES = 32768
+
+
+def save_figure(fig, path: str, dpi: int) -> None:
+    """Lay out, write and free one figure (its memory back before the next one is drawn)."""
+    with plt.rc_context({"agg.path.chunksize": AGG_CHUNK_VERTICES}):
+        fig.tight_layout()
+        fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    gc.collect()        # a figure is a web of cycles: free it now, not at some later collection
 
 
 def _finish(ax, title, ylabel, rows, empty_what) -> None:
