@@ -32,6 +32,7 @@ from typing import Callable
 from firmware_emu import board as wiring
 from firmware_emu.mcu import MCU, Clock, Wire
 from firmware_emu.mcu.trace.vcd_export import export_vcd
+from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import plant_from_scenario
 from protocol import link, ubx
 
@@ -344,7 +345,8 @@ class Bench:
                 self.gps_port.close()
             if self._trace_path is not None:
                 self.mcu.stop_trace()
-                export_vcd(self._trace_path, self.vcd)
+                export_vcd(self._trace_path, partial_path(self.vcd))
+                finish_partial(self.vcd)
             close = getattr(self.board, "close", None)
             if close is not None:
                 close()

@@ -13,6 +13,10 @@ the scenario has a `[groundstation]` section, else the scripted peer). `--out DI
     plots/*.png         that log's graphs (groundstation's plot_log, thesis 4.3) and
                         truth_vs_reference.png (truth_plot.py)
 
+Each file is written as `.NAME.partial` beside its place and renamed into place when complete
+(groundstation/flightlog/partial_file.py; the taps and --vcd too), so a crash never leaves a half
+file under its real name.
+
 The last three only with the ground station's core (a scripted peer keeps no flight log);
 `plots=False` (--no-plots) skips the PNG files, the slowest part of the output. A run first
 removes these names from `--out` (clear_outputs), so what is left there is its own.
@@ -24,6 +28,7 @@ import json
 import os
 import sys
 
+from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import ScenarioError
 
 from .bench import Bench
@@ -51,12 +56,13 @@ def clear_outputs(out_dir: str) -> None:
     run's only (a --no-plots or scripted-peer run writes fewer files than a full one). Nothing
     else is touched: the taps, and any file of the user's, stay."""
     for name in OUTPUT_FILES:
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(os.path.join(out_dir, name))
+        for path in (os.path.join(out_dir, name), partial_path(os.path.join(out_dir, name))):
+            with contextlib.suppress(FileNotFoundError):     # (and what a crash left half-written)
+                os.remove(path)
     plots = os.path.join(out_dir, PLOTS_DIR)
     if os.path.isdir(plots):
         for name in os.listdir(plots):
-            if name.endswith(".png"):
+            if name.endswith((".png", ".png.partial")):
                 os.remove(os.path.join(plots, name))
         with contextlib.suppress(OSError):      # (not empty: something of the user's is in it)
             os.rmdir(plots)
@@ -78,10 +84,10 @@ def configuration_errors():
 def write_summary(summary: dict, out_dir: str) -> str:
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "summary.json")
-    with open(path, "w") as f:
+    with open(partial_path(path), "w") as f:
         json.dump(summary, f, indent=2, allow_nan=False, default=_json_default)
         f.write("\n")
-    return path
+    return finish_partial(path)
 
 
 def _json_default(v):
@@ -112,13 +118,14 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             clear_outputs(out_dir)      # a new run's files only (and its log, not appended to)
         if out_dir and peer_name == "groundstation":
             from protocol.log import LogWriter
-            log = LogWriter(os.path.join(out_dir, FLIGHT_LOG))
+            log = LogWriter(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
         try:
             bench = Bench(scenario, plant=plant, peer=make_peer(peer_name, scenario, log), taps=taps,
                           vcd=vcd, gps=gps, make_board=make_board)
         except BaseException:
             if log is not None:
                 log.close()
+                os.remove(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
             raise
     truth = None
     if out_dir:     # streamed to truth.csv as the run goes (memory flat in the flight's length)
@@ -154,6 +161,7 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                 if bench.peer is not None and hasattr(bench.peer, "core"):
                     bench.peer.core.stop_logging()
                 log.close()
+                finish_partial(os.path.join(out_dir, FLIGHT_LOG))
         if out_dir:
             summary["outputs"] = write_outputs(out_dir, truth, with_log=log is not None, plots=plots,
                                                title=scenario.name)

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import os
 
+from groundstation.flightlog.partial_file import finish_partial, partial_path
+
 from .line import LineReceiver
 
 __all__ = ["Tap", "STREAMS", "parse_tap_args"]
@@ -47,7 +49,7 @@ class Tap:
         self.stream = stream
         self.path = path
         self.rx = LineReceiver(wire, baud)
-        self._f = open(path, "wb")
+        self._f = open(partial_path(path), "wb")      # renamed to `path` by close()
         self.bytes = 0
 
     def flush(self, cycle: int) -> None:
@@ -61,3 +63,4 @@ class Tap:
             return
         self.flush(cycle)
         self._f.close()
+        finish_partial(self.path)

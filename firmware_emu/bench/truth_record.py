@@ -22,6 +22,8 @@ import math
 import os
 from array import array
 
+from groundstation.flightlog.partial_file import finish_partial, partial_path
+
 __all__ = ["TruthRecord", "TRUTH_HEADER", "read_truth_columns"]
 
 TRUTH_HEADER = ("t [s]", "north [m]", "east [m]", "down [m]", "heading [deg]", "heading_ref [deg]",
@@ -46,7 +48,7 @@ class TruthRecord:
         self._file = None
         self._writer = None
         if path is not None:
-            self._file = open(path, "w", newline="", encoding="utf-8")
+            self._file = open(partial_path(path), "w", newline="", encoding="utf-8")
             self._writer = csv.writer(self._file)
             self._writer.writerow(TRUTH_HEADER)
 
@@ -71,20 +73,21 @@ class TruthRecord:
             self.rows.append(row)
 
     def close(self) -> None:
-        """End the streamed file (idempotent)."""
+        """End the streamed file and rename it into place (idempotent)."""
         if self._file is not None and not self._file.closed:
             self._file.close()
+            finish_partial(self.path)
 
     def write_csv(self, path: str | os.PathLike) -> str:
         """The kept rows as truth.csv (a record without a path of its own)."""
         if self.rows is None:
             raise ValueError(f"truth rows were streamed to {self.path}, not kept")
-        with open(path, "w", newline="", encoding="utf-8") as f:
+        with open(partial_path(path), "w", newline="", encoding="utf-8") as f:
             w = csv.writer(f)
             w.writerow(TRUTH_HEADER)
             for row in self.rows:
                 w.writerow(_cells(row))
-        return os.fspath(path)
+        return finish_partial(path)
 
 
 def read_truth_columns(path: str | os.PathLike) -> list[array]:

@@ -13,6 +13,7 @@ is not a flight log at all raises `NotAFlightLog` before anything is written.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
 import os
@@ -25,6 +26,7 @@ from protocol.link import GPS, IMU
 
 from groundstation.core.snapshot import estimated_thrust_n
 from groundstation.flightlog.external_sort import ExternalSort
+from groundstation.flightlog.partial_file import finish_partial, partial_path
 from groundstation.flightlog.replay import FlightData, LogReplay
 
 IMU_CALIBRATED = (
@@ -146,8 +148,8 @@ class _CsvFiles:
         os.makedirs(self.out_dir, exist_ok=True)
         self.opened = True
         for name, header in headers.items():
-            f = self._files[name] = open(os.path.join(self.out_dir, name), "w", newline="",
-                                         encoding="utf-8")
+            f = self._files[name] = open(partial_path(os.path.join(self.out_dir, name)), "w",
+                                         newline="", encoding="utf-8")
             w = self._writers[name] = csv.writer(f)
             w.writerow(header)
             self._counts[name] = 0
@@ -160,14 +162,21 @@ class _CsvFiles:
         self._counts[name] += 1
 
     def close(self) -> dict[str, int]:
-        """Close every file; path -> data rows (imu, gps, camera, control)."""
-        for f in self._files.values():
+        """Close every file and rename it into place; path -> data rows (imu, gps, camera,
+        control)."""
+        for name, f in self._files.items():
             f.close()
+            finish_partial(os.path.join(self.out_dir, name))
+        self._files = {}
         return {os.path.join(self.out_dir, name): n for name, n in self._counts.items()}
 
     def abort(self) -> None:
-        for f in self._files.values():
+        """After a failure: the files not finished are removed (nothing half-written stays)."""
+        for name, f in self._files.items():
             f.close()
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(partial_path(os.path.join(self.out_dir, name)))
+        self._files = {}
 
 
 def _h(name: str, unit: str) -> str:

@@ -25,6 +25,7 @@ matplotlib.use("Agg")  # files only: no display is needed or wanted
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
 from groundstation.core.snapshot import estimated_thrust_n  # noqa: E402
+from groundstation.flightlog.partial_file import finish_partial, partial_path  # noqa: E402
 from groundstation.flightlog.replay import FlightData, LogReplay  # noqa: E402
 
 PLOT_NAMES = ("gps_position", "camera_position", "gps_velocity", "camera_velocity",
@@ -141,8 +142,9 @@ def save_figure(fig, path: str, dpi: int) -> None:
     """Lay out, write and free one figure (its memory back before the next one is drawn)."""
     with plt.rc_context({"agg.path.chunksize": AGG_CHUNK_VERTICES}):
         fig.tight_layout()
-        fig.savefig(path, dpi=dpi)
+        fig.savefig(partial_path(path), dpi=dpi, format="png")
     plt.close(fig)
+    finish_partial(path)
     gc.collect()        # a figure is a web of cycles: free it now, not at some later collection
 
 
