@@ -57,23 +57,24 @@ class PacketAudit:
         """Parse what the sender completed by now, unclaimed (a slice's housekeeping; it
         changes no figure, see the module's doc)."""
         now = self._now_cycle()
-        data = self._source.take(now)
-        unclaimed = self._unclaimed
-        if data:
-            for p in self._parser.feed(data):
-                unclaimed.append((now, p.raw))
+        unclaimed = self._parse_source(now)
         horizon = now - self._horizon_cycles
         while unclaimed and unclaimed[0][0] < horizon:
             unclaimed.popleft()
             self._forgotten += 1
 
-    def _take_source(self) -> None:
-        now = self._now_cycle()
+    def _parse_source(self, now: int) -> deque:
+        """The sender's packets completed by `now`, added to the unclaimed ones."""
         data = self._source.take(now)
         unclaimed = self._unclaimed
         if data:
             for p in self._parser.feed(data):
                 unclaimed.append((now, p.raw))
+        return unclaimed
+
+    def _take_source(self) -> None:
+        now = self._now_cycle()
+        unclaimed = self._parse_source(now)
         if unclaimed or self._forgotten:
             genuine, order = self._genuine, self._order
             for _, raw in unclaimed:
