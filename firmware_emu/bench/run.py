@@ -5,12 +5,17 @@ The ground end is the peer `--peer` names (registry.py; `auto`: the ground stati
 the scenario has a `[groundstation]` section, else the scripted peer). `--out DIR` gets:
 
     summary.json        what the run did (summary.py, bench.summary)
-    truth.csv           the plant's truth and the references in force at 10 Hz (truth_record.py)
+    truth.csv           the plant's truth and the references in force at 10 Hz (truth_record.py),
+                        streamed there as the run goes
     flight.log          the ground station's flight log (protocol.log records: every packet
                         received and sent, a CONTROL record per controller sample, notes)
     imu.csv gps.csv camera.csv control.csv     that log's CSV export (groundstation's)
     plots/*.png         that log's graphs (groundstation's plot_log, thesis 4.3) and
                         truth_vs_reference.png (truth_plot.py)
+
+Each file is written as `.NAME.partial` beside its place and renamed into place when complete
+(groundstation/flightlog/partial_file.py; the taps and --vcd too), so a crash never leaves a half
+file under its real name.
 
 The last three only with the ground station's core (a scripted peer keeps no flight log);
 `plots=False` (--no-plots) skips the PNG files, the slowest part of the output. A run first
@@ -23,6 +28,7 @@ import json
 import os
 import sys
 
+from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import ScenarioError
 
 from .bench import Bench
@@ -50,12 +56,13 @@ def clear_outputs(out_dir: str) -> None:
     run's only (a --no-plots or scripted-peer run writes fewer files than a full one). Nothing
     else is touched: the taps, and any file of the user's, stay."""
     for name in OUTPUT_FILES:
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(os.path.join(out_dir, name))
+        for path in (os.path.join(out_dir, name), partial_path(os.path.join(out_dir, name))):
+            with contextlib.suppress(FileNotFoundError):     # (and what a crash left half-written)
+                os.remove(path)
     plots = os.path.join(out_dir, PLOTS_DIR)
     if os.path.isdir(plots):
         for name in os.listdir(plots):
-            if name.endswith(".png"):
+            if name.endswith((".png", ".png.partial")):
                 os.remove(os.path.join(plots, name))
         with contextlib.suppress(OSError):      # (not empty: something of the user's is in it)
             os.rmdir(plots)
@@ -77,10 +84,10 @@ def configuration_errors():
 def write_summary(summary: dict, out_dir: str) -> str:
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "summary.json")
-    with open(path, "w") as f:
+    with open(partial_path(path), "w") as f:
         json.dump(summary, f, indent=2, allow_nan=False, default=_json_default)
         f.write("\n")
-    return path
+    return finish_partial(path)
 
 
 def _json_default(v):
@@ -111,16 +118,19 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             clear_outputs(out_dir)      # a new run's files only (and its log, not appended to)
         if out_dir and peer_name == "groundstation":
             from protocol.log import LogWriter
-            log = LogWriter(os.path.join(out_dir, FLIGHT_LOG))
+            log = LogWriter(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
         try:
             bench = Bench(scenario, plant=plant, peer=make_peer(peer_name, scenario, log), taps=taps,
                           vcd=vcd, gps=gps, make_board=make_board)
         except BaseException:
             if log is not None:
                 log.close()
+                os.remove(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
             raise
-    truth = TruthRecord(bench.errors.references)
-    bench.lockstep.recorders.append(truth.record)
+    truth = None
+    if out_dir:     # streamed to truth.csv as the run goes (memory flat in the flight's length)
+        truth = TruthRecord(bench.errors.references, path=os.path.join(out_dir, "truth.csv"))
+        bench.lockstep.recorders.append(truth.record)
     pacer = Pacer(speed=speed) if realtime else None
     # Ctrl-C from here on stops the run at the next slice and still writes the outputs of what
     # ran (a second one while they are written is ignored: they would be left half-written);
@@ -145,10 +155,13 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                 summary["error"] = str(failure)
         finally:
             bench.close()
+            if truth is not None:
+                truth.close()
             if log is not None:
                 if bench.peer is not None and hasattr(bench.peer, "core"):
                     bench.peer.core.stop_logging()
                 log.close()
+                finish_partial(os.path.join(out_dir, FLIGHT_LOG))
         if out_dir:
             summary["outputs"] = write_outputs(out_dir, truth, with_log=log is not None, plots=plots,
                                                title=scenario.name)
@@ -166,18 +179,22 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
 
 def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bool,
                   title: str = "") -> dict:
-    """truth.csv, and from the flight log the CSV export and the plots; returns what was written
-    (names relative to out_dir) and any damage the export reported."""
+    """truth.csv (streamed there by `truth` as the run went, or written now from a record that
+    kept its rows), and from the flight log the CSV export and the plots; returns what was
+    written (names relative to out_dir) and any damage the export reported."""
     files = ["summary.json", "truth.csv"]
-    truth.write_csv(os.path.join(out_dir, "truth.csv"))
+    truth_path = os.path.join(out_dir, "truth.csv")
+    if truth.rows is not None:
+        truth.write_csv(truth_path)
+    truth.close()
     plot_files: list[str] = []
     damage: list[str] = []
     plots_dir = os.path.join(out_dir, PLOTS_DIR)
     if with_log:
         from groundstation.flightlog.csv_export import export_csv
-        from groundstation.flightlog.replay import replay_log
+        from groundstation.flightlog.replay import LogReplay
         log_path = os.path.join(out_dir, FLIGHT_LOG)
-        data = replay_log(log_path)
+        data = LogReplay(log_path)      # streamed: one pass for the export, one for the plots
         report = export_csv(log_path, out_dir, data=data)
         damage = list(report.damage)
         files += [FLIGHT_LOG] + [os.path.basename(p) for p in report.files]
@@ -185,9 +202,9 @@ def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bo
             from groundstation.flightlog.plots import plot_log
             plot_files += [os.path.basename(p) for p in plot_log(log_path, plots_dir, data=data)]
     if plots and with_log:
-        from .truth_plot import plot_truth
+        from .truth_plot import plot_truth_csv
         plot_files.append(os.path.basename(
-            plot_truth(truth.rows, os.path.join(plots_dir, "truth_vs_reference.png"), title)))
+            plot_truth_csv(truth_path, os.path.join(plots_dir, "truth_vs_reference.png"), title)))
     return {"files": files, "plots": plot_files, "log_damage": damage}
 
 
