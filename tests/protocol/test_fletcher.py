@@ -1,8 +1,9 @@
 """Fletcher-8 as UBX computes it: the published vector, the textbook loop, and incremental use."""
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from protocol.fletcher import Fletcher8, fletcher8
+from protocol.fletcher import Fletcher8, fletcher8, fletcher8_u2
 
 
 def textbook(data: bytes) -> tuple[int, int]:
@@ -25,6 +26,22 @@ def test_empty_input_gives_zero_sums():
 
 @given(st.binary(max_size=2000))
 def test_matches_the_textbook_byte_loop(data):
+    assert fletcher8(data) == textbook(data)
+
+
+@pytest.mark.parametrize("fill", [0xFF, 0xFE, 0xF0, 0x0F, 0x80, 0x01])
+def test_matches_the_textbook_loop_at_every_length_when_the_sums_are_largest(fill):
+    # fletcher.py takes Adler-32's sums (mod 65521) as exact up to 22 bytes and corrects them up
+    # to 90 (then 90-byte pieces): 0xFF bytes make the sums as large as they get, so a bound
+    # one byte too long fails here. Random bytes (the test below) average half that.
+    for n in range(400):
+        data = bytes([fill]) * n
+        assert fletcher8(data) == textbook(data), n
+        assert fletcher8_u2(data) == textbook(data)[0] | textbook(data)[1] << 8, n
+
+
+@given(st.lists(st.integers(0xC0, 0xFF), max_size=400).map(bytes))
+def test_matches_the_textbook_loop_on_high_bytes(data):
     assert fletcher8(data) == textbook(data)
 
 
