@@ -79,10 +79,38 @@ class Field(NamedTuple):
         return text
 
 
-class Layout:
-    """A fixed-size payload: encode from named values (range-checked), decode to a dict."""
+def _compile_decoder(fields: tuple[Field, ...], unpack: Any) -> Any:
+    """A function ``payload -> {field: value}`` for these fields, as a dict display.
 
-    __slots__ = ("name", "fields", "size", "names", "_struct", "_checks", "_arrays", "_defaults",
+    Every parser decodes every frame it delivers, so this is on the hot path: a dict display
+    with constant keys is built in one step (``BUILD_CONST_KEY_MAP``), about 1.5 x faster than
+    ``dict(zip(names, unpack(payload)))`` for a NAV-SOL (17 fields). The source is generated
+    once per layout, as ``collections.namedtuple`` generates its methods; names are ``repr``'d.
+    """
+    values: list[str] = []
+    items: list[str] = []
+    for f in fields:
+        first = len(values)
+        values.extend(f"v{first + k}" for k in range(f.count))
+        value = values[first] if f.count == 1 else "(" + ", ".join(values[first:]) + ",)"
+        items.append(f"{f.name!r}: {value}")
+    target = (", ".join(values) + ", = ") if values else ""
+    source = (f"def decode(payload):\n"
+              f"    {target}unpack(payload)\n"
+              f"    return {{{', '.join(items)}}}\n")
+    namespace: dict[str, Any] = {"unpack": unpack}
+    exec(source, namespace)
+    return namespace["decode"]
+
+
+class Layout:
+    """A fixed-size payload: encode from named values (range-checked), decode to a dict.
+
+    ``decode(payload)`` is an attribute, a function compiled for this layout (see
+    ``_compile_decoder``), so callers reach it without a method's extra call.
+    """
+
+    __slots__ = ("name", "fields", "size", "names", "decode", "_struct", "_checks", "_defaults",
                  "_required", "_by_name", "_plan")
 
     def __init__(self, name: str, fields: Iterable[Field]) -> None:
@@ -99,7 +127,9 @@ class Layout:
         self._struct = struct.Struct("<" + "".join(
             (str(f.count) if f.count > 1 else "") + WIRE_TYPES[f.type][0] for f in self.fields))
         self.size: int = self._struct.size
-        self._arrays = any(f.count > 1 for f in self.fields)
+        #: ``decode(payload) -> {field: raw value}``: unpack a payload of exactly ``size`` bytes
+        #: (``struct.error`` otherwise; no range check). An array field decodes to a tuple.
+        self.decode = _compile_decoder(self.fields, self._struct.unpack)
         # Reserved fields may be left out by the encoder's caller; they are sent as 0.
         self._defaults = {f.name: (0 if f.count == 1 else (0,) * f.count)
                           for f in self.fields if f.name.startswith("reserved")}
@@ -184,23 +214,7 @@ class Layout:
         """The fields whose valid range is narrower than their wire type (checked on receipt)."""
         return tuple(c[1] for c in self._checks)
 
-    # -- decode -------------------------------------------------------------------------------
-    def decode(self, payload: bytes) -> dict[str, Any]:
-        """Unpack a payload of exactly ``size`` bytes to ``{field: raw value}`` (no range check)."""
-        values = self._struct.unpack(payload)
-        if not self._arrays:
-            return dict(zip(self.names, values))
-        out: dict[str, Any] = {}
-        i = 0
-        for f in self.fields:
-            if f.count > 1:
-                out[f.name] = values[i:i + f.count]
-                i += f.count
-            else:
-                out[f.name] = values[i]
-                i += 1
-        return out
-
+    # -- decode (``decode`` itself is compiled per layout in __init__) ---------------------------
     def violation(self, fields: Mapping[str, Any]) -> str | None:
         """The first field outside its documented range, as a message, or None if all are valid."""
         for _, f, lo, hi, special in self._checks:
