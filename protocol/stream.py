@@ -42,7 +42,6 @@ class StreamParser:
         """Add received bytes; return the frames they completed (maybe none)."""
         buf = self._buf
         buf += data
-        self._counts["bytes_in"] += len(data)
         if len(buf) < self._need:
             return []            # the UART-ISR fast path: one byte, nothing to decide yet
         return self._scan(False)
@@ -60,6 +59,9 @@ class StreamParser:
     @property
     def stats(self) -> dict[str, Any]:
         out: dict[str, Any] = dict(self._counts)
+        # Every byte fed is behind _base (decided) or in _buf (pending): bytes_in is not counted
+        # per feed, where a one-byte feed would pay for it (its key only keeps the order).
+        out["bytes_in"] = self._base + len(self._buf)
         out["pending"] = len(self._buf)
         out["messages"] = dict(self._messages)
         return out
