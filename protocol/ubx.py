@@ -5,10 +5,9 @@ class .. payload. See docs/protocol.md section "UBX".
 """
 from __future__ import annotations
 
-from itertools import accumulate
 from typing import Any, Mapping, NamedTuple
 
-from .fletcher import fletcher8
+from .fletcher import fletcher8, fletcher8_u2
 from .layout import Layout
 from .stream import StreamParser
 from .ubx_messages import BY_KEY, BY_NAME, CLASS_ID_NAMES, UBX_MESSAGES, UbxMessage
@@ -96,6 +95,15 @@ def _frame(raw: bytes, offset: int) -> UbxFrame:
     return UbxFrame(cls, mid, payload, name, None, offset, raw)
 
 
+# The parser's table: the 4 header bytes after the sync (class, id, length U2) of every message
+# in the table -> (name, decode). One bytes key, one lookup per frame.
+_BY_HEADER: dict[bytes, tuple[str, Any]] = {
+    bytes((m.msg_class, m.msg_id)) + m.layout.size.to_bytes(2, "little"): (m.name, m.layout.decode)
+    for m in UBX_MESSAGES}
+# UbxFrame(...) runs the NamedTuple's Python-level __new__; tuple.__new__ builds the same object.
+_new_tuple = tuple.__new__
+
+
 def layout_for(frame: UbxFrame) -> Layout | None:
     m = BY_KEY.get((frame.msg_class, frame.msg_id, len(frame.payload)))
     return m.layout if m else None
@@ -128,6 +136,7 @@ class UbxParser(StreamParser):
         skipped = 0
         need = 2
         max_payload = self.max_payload
+        base = self._base
         while True:
             i = buf.find(SYNC, pos)
             if i < 0:
@@ -148,7 +157,7 @@ class UbxParser(StreamParser):
             length = buf[i + 4] | buf[i + 5] << 8
             if length > max_payload:
                 counts["length_errors"] += 1
-                self.last_error = f"UBX length {length} at offset {self._base + i} exceeds {max_payload}"
+                self.last_error = f"UBX length {length} at offset {base + i} exceeds {max_payload}"
                 skipped += 1
                 pos = i + 1
                 continue
@@ -161,31 +170,30 @@ class UbxParser(StreamParser):
                     continue
                 pos, need = i, 8 + length
                 break
-            body = buf[i + 2:end - 2]
-            if (sum(body) & 0xFF) != buf[end - 2] or (sum(accumulate(body)) & 0xFF) != buf[end - 1]:
+            if fletcher8_u2(buf[i + 2:end - 2]) != buf[end - 2] | buf[end - 1] << 8:
                 counts["checksum_errors"] += 1
-                self.last_error = f"UBX checksum error at offset {self._base + i}"
+                self.last_error = f"UBX checksum error at offset {base + i}"
                 skipped += 1
                 pos = i + 1
                 continue
             raw = bytes(buf[i:end])
             payload = raw[6:-2]
-            cls, mid = raw[2], raw[3]
-            m = BY_KEY.get((cls, mid, length))
-            if m is not None:
-                frame = UbxFrame(cls, mid, payload, m.name, m.layout.decode(payload), self._base + i, raw)
+            known = _BY_HEADER.get(raw[2:6])
+            if known is not None:
+                name, decode = known
+                fields = decode(payload)
             else:
                 counts["undecoded"] += 1
-                name = CLASS_ID_NAMES.get((cls, mid)) or f"UBX-{cls:02X}-{mid:02X}"
-                frame = UbxFrame(cls, mid, payload, name, None, self._base + i, raw)
-            out.append(frame)
-            messages[frame.name] = messages.get(frame.name, 0) + 1
+                name = CLASS_ID_NAMES.get((raw[2], raw[3])) or f"UBX-{raw[2]:02X}-{raw[3]:02X}"
+                fields = None
+            out.append(_new_tuple(UbxFrame, (raw[2], raw[3], payload, name, fields, base + i, raw)))
+            messages[name] = messages.get(name, 0) + 1
             pos = end
         if out:
             counts["frames"] += len(out)
         counts["bytes_skipped"] += skipped
         if pos:
             del buf[:pos]
-            self._base += pos
+            self._base = base + pos
         self._need = need
         return out
