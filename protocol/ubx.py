@@ -5,6 +5,7 @@ class .. payload. See docs/protocol.md section "UBX".
 """
 from __future__ import annotations
 
+import struct
 from typing import Any, Mapping, NamedTuple
 
 from .fletcher import fletcher8, fletcher8_u2
@@ -95,11 +96,14 @@ def _frame(raw: bytes, offset: int) -> UbxFrame:
     return UbxFrame(cls, mid, payload, name, None, offset, raw)
 
 
-# The parser's table: the 4 header bytes after the sync (class, id, length U2) of every message
-# in the table -> (name, decode). One bytes key, one lookup per frame.
-_BY_HEADER: dict[bytes, tuple[str, Any]] = {
-    bytes((m.msg_class, m.msg_id)) + m.layout.size.to_bytes(2, "little"): (m.name, m.layout.decode)
+# The parser's table. Key: the 4 bytes after the sync (class, id, length U2) read as one
+# little-endian U4, ``class | id << 8 | length << 16``; value: (class, id, name, decode). One
+# struct call reads the header, one lookup finds the message.
+_BY_HEADER: dict[int, tuple[int, int, str, Any]] = {
+    m.msg_class | m.msg_id << 8 | m.layout.size << 16: (m.msg_class, m.msg_id, m.name, m.layout.decode)
     for m in UBX_MESSAGES}
+_U4 = struct.Struct("<I").unpack_from     # the header key
+_U2 = struct.Struct("<H").unpack_from     # CK_A + 256 CK_B, as fletcher8_u2 gives it
 # UbxFrame(...) runs the NamedTuple's Python-level __new__; tuple.__new__ builds the same object.
 _new_tuple = tuple.__new__
 
@@ -127,16 +131,19 @@ class UbxParser(StreamParser):
         self._need = 2
 
     def _scan(self, final: bool) -> list[UbxFrame]:
+        # One pass over the buffer, for one byte from the UART ISR as for 4 KiB from a port: the
+        # sync pair by bytes.find; each candidate checked in section 3's order (length bound,
+        # complete, Fletcher-8), the first failure discarding its first byte only. Fed byte by
+        # byte, three scans run per frame (at 2, 8 and 8 + length bytes): only the last, which
+        # checks a checksum, copies the buffer to bytes (``data``), from which a frame's ``raw``
+        # and ``payload`` are sliced in one copy each; the counters are touched only when they
+        # change.
         buf = self._buf
         n = len(buf)
-        counts = self._counts
-        messages = self._messages
+        data = None
         out: list[UbxFrame] = []
-        pos = 0
-        skipped = 0
+        pos = skipped = 0
         need = 2
-        max_payload = self.max_payload
-        base = self._base
         while True:
             i = buf.find(SYNC, pos)
             if i < 0:
@@ -148,52 +155,62 @@ class UbxParser(StreamParser):
             skipped += i - pos
             if n - i < 8:                      # not even a header and a checksum yet
                 if final:
-                    counts["truncated"] += 1
+                    self._counts["truncated"] += 1
                     skipped += 1
                     pos = i + 1
                     continue
                 pos, need = i, 8
                 break
-            length = buf[i + 4] | buf[i + 5] << 8
-            if length > max_payload:
-                counts["length_errors"] += 1
-                self.last_error = f"UBX length {length} at offset {base + i} exceeds {max_payload}"
+            header = _U4(buf, i + 2)[0]          # class | id << 8 | length << 16
+            length = header >> 16
+            if length > self.max_payload:
+                self._counts["length_errors"] += 1
+                self.last_error = (f"UBX length {length} at offset {self._base + i} "
+                                   f"exceeds {self.max_payload}")
                 skipped += 1
                 pos = i + 1
                 continue
             end = i + 8 + length
             if end > n:
                 if final:
-                    counts["truncated"] += 1
+                    self._counts["truncated"] += 1
                     skipped += 1
                     pos = i + 1
                     continue
                 pos, need = i, 8 + length
                 break
-            if fletcher8_u2(buf[i + 2:end - 2]) != buf[end - 2] | buf[end - 1] << 8:
-                counts["checksum_errors"] += 1
-                self.last_error = f"UBX checksum error at offset {base + i}"
+            if data is None:
+                data = bytes(buf)
+            tail = end - 2                     # CK_A CK_B
+            if fletcher8_u2(data[i + 2:tail]) != _U2(data, tail)[0]:
+                self._counts["checksum_errors"] += 1
+                self.last_error = f"UBX checksum error at offset {self._base + i}"
                 skipped += 1
                 pos = i + 1
                 continue
-            raw = bytes(buf[i:end])
-            payload = raw[6:-2]
-            known = _BY_HEADER.get(raw[2:6])
+            raw = data[i:end]
+            payload = data[i + 6:tail]
+            known = _BY_HEADER.get(header)
             if known is not None:
-                name, decode = known
+                cls, mid, name, decode = known
                 fields = decode(payload)
             else:
-                counts["undecoded"] += 1
-                name = CLASS_ID_NAMES.get((raw[2], raw[3])) or f"UBX-{raw[2]:02X}-{raw[3]:02X}"
+                self._counts["undecoded"] += 1
+                cls, mid = header & 0xFF, header >> 8 & 0xFF
+                name = CLASS_ID_NAMES.get((cls, mid)) or f"UBX-{cls:02X}-{mid:02X}"
                 fields = None
-            out.append(_new_tuple(UbxFrame, (raw[2], raw[3], payload, name, fields, base + i, raw)))
-            messages[name] = messages.get(name, 0) + 1
+            out.append(_new_tuple(UbxFrame, (cls, mid, payload, name, fields, self._base + i, raw)))
+            try:
+                self._messages[name] += 1
+            except KeyError:
+                self._messages[name] = 1
             pos = end
         if out:
-            counts["frames"] += len(out)
-        counts["bytes_skipped"] += skipped
+            self._counts["frames"] += len(out)
+        if skipped:
+            self._counts["bytes_skipped"] += skipped
         if pos:
             del buf[:pos]
-            self._base = base + pos
+            self._base += pos
         self._need = need
         return out
