@@ -5,10 +5,9 @@ packet, Fletcher-8 over SIG0 .. payload, STOP = 0x0A. See docs/protocol.md "Pack
 """
 from __future__ import annotations
 
-from itertools import accumulate
 from typing import Any, Iterable, Mapping, NamedTuple
 
-from .fletcher import fletcher8
+from .fletcher import fletcher8, fletcher8_u2
 from .layout import Layout
 from .stream import StreamParser
 
@@ -180,8 +179,7 @@ class SignatureParser(StreamParser):
                 skipped += 1
                 pos = i + 1
                 continue
-            head = buf[i:end - 3]
-            if (sum(head) & 0xFF) != buf[end - 3] or (sum(accumulate(head)) & 0xFF) != buf[end - 2]:
+            if fletcher8_u2(buf[i:end - 3]) != buf[end - 3] | buf[end - 2] << 8:
                 counts["checksum_errors"] += 1
                 self.last_error = f"{t.name} checksum error at offset {self._base + i}"
                 skipped += 1
