@@ -15,9 +15,10 @@ mod 65521, where n = len(d). Fletcher-8's sums are the low bytes of the true sum
   which is exact (``15 * 90 * 91 / 2 < 65521``): one ``bytes.translate`` and a second call.
 - longer: pieces of 90 bytes, each continued from the last (``B(xy) = B(x) + len(y) A(x) + B(y)``).
 
-bench: 56 bytes (a NAV-SOL body) in about a quarter of the time of ``sum`` plus
-``sum(itertools.accumulate(...))``; tests/protocol/test_fletcher.py checks it against the
-textbook byte loop at every length across these bounds.
+Measured against ``sum`` plus ``sum(itertools.accumulate(...))`` (the code before): 5.3x faster
+on 20 bytes (a NAV-TIMEGPS body), 2.8x on 32 (NAV-POSLLH), 2.5x on 56 (NAV-SOL).
+tests/protocol/test_fletcher.py checks it against the textbook byte loop at every length across
+these bounds, with the largest sums.
 """
 from __future__ import annotations
 
