@@ -1,32 +1,50 @@
-"""UBX parse throughput: ours against pyubx2 on the same long mixed stream, in the same process.
+"""UBX parse throughput: ours against pyubx2 and against an earlier revision of ours, in one process.
 
 The stream is what a receiver at 4 Hz sends the gondola, plus the host's CFG traffic: per epoch
 NAV-POSLLH, NAV-VELNED, NAV-SOL, NAV-TIMEGPS; every 50th epoch an ACK-ACK and a CFG-RATE; 7
-bytes of line noise (no 0xB5) every 100th epoch. Both parsers validate checksums and decode
-every field; the frames each delivers are counted too.
+bytes of line noise (no 0xB5) every 100th epoch. Every parser validates checksums and decodes
+every field (ours into each frame's ``fields`` dict, eagerly); the frames each delivers are
+counted too.
+
+Three parsers: the working tree's ``UbxParser``; the same class at git revision REV (``--rev``,
+default bfd6582, the parser before the speed-up of docs/protocol.md "UBX parse throughput";
+its ``protocol/`` is extracted with ``git archive`` and imported under another name); pyubx2's
+``UBXReader``.
 
 Figures:
-1. big chunks (the ground station's regime: whatever the port has): MB/s, ours and pyubx2's,
-   and the ratio;
-2. byte by byte (the gondola's UART2 RX interrupt calls ``feed(bytes([b]))`` per byte): bytes/s
-   and the head-room over 57600 baud (5760 bytes/s).
+1. big chunks (the ground station's regime: whatever the port has): MB/s of each, the ratio
+   ours/pyubx2 and ours/REV;
+2. byte by byte (the gondola's U2RX interrupt calls ``feed(ONE_BYTE[b])`` per byte): bytes/s,
+   ours and REV's, the ratio, and the head-room over 57600 baud (5760 bytes/s).
 
-Run: ``.venv/bin/python benchmarks/bench_ubx_parse.py [--mb 2] [--repeat 3]``. The machine is
-shared: the speeds are the best of ``--repeat`` rounds; each round runs ours and pyubx2 back to
-back and the ratio is the median of the rounds' ratios, the figure to compare.
+Run: ``.venv/bin/python benchmarks/bench_ubx_parse.py [--mb 2] [--repeat 5] [--rev REV]``. The
+machine is shared: times are the process's CPU time (``time.process_time``), each round runs
+every parser back to back, a ratio is the median of the rounds' ratios (the figure to compare),
+a speed the best round's.
 """
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import io
+import os
 import random
 import statistics
+import subprocess
 import sys
 import time
 
 from pyubx2 import UBX_PROTOCOL, VALCKSUM, UBXReader
 
-from protocol import ubx
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.dirname(HERE))
+
+from check_identical import extract, git          # noqa: E402
+
+from protocol import ubx                           # noqa: E402
+
+ONE_BYTE = [bytes((b,)) for b in range(256)]       # what the firmware's ISR feeds (gps.py)
 
 
 def make_stream(target_bytes: int, seed: int = 1) -> tuple[bytes, int]:
@@ -57,84 +75,147 @@ def make_stream(target_bytes: int, seed: int = 1) -> tuple[bytes, int]:
     return bytes(out), frames
 
 
-def best_of(repeat: int, fn) -> tuple[float, object]:
-    best, result = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        result = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, result
+def parser_at(rev: str, work: str):
+    """``UbxParser`` of git revision ``rev``: its protocol/ imported as package ``protocol_<sha>``."""
+    sha = git("rev-parse", "--short", rev)
+    pkg = os.path.join(extract(git("rev-parse", rev), work), "protocol")
+    name = f"protocol_{sha}"
+    spec = importlib.util.spec_from_file_location(name, os.path.join(pkg, "__init__.py"),
+                                                  submodule_search_locations=[pkg])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return sha, importlib.import_module(f"{name}.ubx").UbxParser
 
 
-def ours_chunks(stream: bytes, chunk: int = 4096) -> int:
-    p = ubx.UbxParser()
+def timed(fn) -> tuple[float, object]:
+    # CPU time of this process: time spent waiting for a core on the shared machine is not ours.
+    t0 = time.process_time()
+    result = fn()
+    return time.process_time() - t0, result
+
+
+def chunks(make_parser, stream: bytes, chunk: int = 4096) -> int:
+    p = make_parser()
     n = 0
     for i in range(0, len(stream), chunk):
         n += len(p.feed(stream[i:i + chunk]))
     return n + len(p.finish())
 
 
-def theirs(stream: bytes) -> int:
-    # quitonerror=0: ignore (not log) its parse errors, as a ground station reading noise would.
-    reader = UBXReader(io.BytesIO(stream), protfilter=UBX_PROTOCOL, validate=VALCKSUM, quitonerror=0)
-    return sum(1 for raw, parsed in reader if parsed is not None)
+def one_feed(make_parser, stream: bytes) -> int:
+    p = make_parser()
+    return len(p.feed(stream)) + len(p.finish())
 
 
-def ours_bytewise(singles: list[bytes]) -> int:
-    p = ubx.UbxParser()
+def bytewise(make_parser, stream: bytes) -> int:
+    p = make_parser()
     feed = p.feed
     n = 0
-    for b in singles:
-        out = feed(b)
+    for b in stream:
+        out = feed(ONE_BYTE[b])
         if out:
             n += len(out)
     return n
 
 
+def pyubx2_reader(stream: bytes) -> int:
+    # quitonerror=0: ignore (not log) its parse errors, as a ground station reading noise would.
+    reader = UBXReader(io.BytesIO(stream), protfilter=UBX_PROTOCOL, validate=VALCKSUM, quitonerror=0)
+    return sum(1 for raw, parsed in reader if parsed is not None)
+
+
+def _ratios(slow: list[float], fast: list[float]) -> tuple[float, float, float]:
+    r = sorted(s / f for s, f in zip(slow, fast))
+    return statistics.median(r), r[0], r[-1]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mb", type=float, default=2.0, help="stream size in MB (default 2)")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5, help="interleaved rounds (default 5)")
+    ap.add_argument("--rev", default="bfd6582",
+                    help="git revision to compare with (default bfd6582; '' for none)")
+    ap.add_argument("--work", default=os.path.join("/tmp", f"check_identical_{os.getuid()}"),
+                    help="where revisions are extracted (shared with check_identical.py)")
     args = ap.parse_args(argv)
+    if not args.mb > 0 or args.repeat < 1:
+        ap.error("--mb must be > 0 and --repeat >= 1")
     stream, frames = make_stream(int(args.mb * 1e6))
-    mb = len(stream) / 1e6
+    part = stream[:200_000]
+    parsers = {"ours": ubx.UbxParser}
+    if args.rev:
+        try:
+            sha, parsers[f"rev {args.rev}"] = parser_at(args.rev, args.work)
+        except (subprocess.CalledProcessError, OSError) as err:
+            print(f"(no comparison with {args.rev}: {err})")
     print(f"stream: {len(stream):,} bytes, {frames:,} UBX frames (NAV-POSLLH/VELNED/SOL/TIMEGPS, "
           f"ACK-ACK, CFG-RATE, line noise)")
 
-    # Rounds interleave the parsers, so a burst of load from another job hits both alike; the
-    # ratio is taken per round (ours and pyubx2 back to back) and its median reported.
-    ours_t, whole_t, theirs_t = [], [], []
+    # Rounds interleave the parsers, so a burst of load from another job hits all alike; ratios
+    # are taken per round and their median reported.
+    t_chunks = {k: [] for k in parsers}
+    t_whole = {k: [] for k in parsers}
+    t_byte = {k: [] for k in parsers}
+    t_pyubx2: list[float] = []
+    delivered: dict[str, set] = {}
     for _ in range(args.repeat):
-        t, n_ours = best_of(1, lambda: ours_chunks(stream))
-        ours_t.append(t)
-        t, n_whole = best_of(1, lambda: len(ubx.UbxParser().feed(stream)))
-        whole_t.append(t)
-        t, n_theirs = best_of(1, lambda: theirs(stream))
-        theirs_t.append(t)
-    assert n_ours == n_whole == frames, (n_ours, n_whole, frames)
-    t_ours, t_whole, t_theirs = min(ours_t), min(whole_t), min(theirs_t)
-    ratios = sorted(th / o for th, o in zip(theirs_t, ours_t))
-    print(f"\n1. big chunks, checksums checked and every field decoded (best of {args.repeat} rounds)")
-    print(f"   ours, 4 KiB chunks : {mb / t_ours:8.1f} MB/s  ({frames / t_ours:,.0f} frames/s)")
-    print(f"   ours, one feed     : {mb / t_whole:8.1f} MB/s")
-    print(f"   pyubx2 UBXReader   : {mb / t_theirs:8.2f} MB/s  ({frames / t_theirs:,.0f} frames/s)")
-    print(f"   ratio ours/pyubx2  : {statistics.median(ratios):8.1f} x  (median of the rounds' "
-          f"ratios; range {ratios[0]:.1f} .. {ratios[-1]:.1f})")
-    print(f"   frames delivered   : ours {n_ours:,} of {frames:,}, pyubx2 {n_theirs:,}"
-          + ("" if n_theirs == frames else
-             "  (pyubx2 reads a noise byte '$' or 0xD3 plus the next byte as a header and drops "
-             "both, losing the B5 of the frame behind it)"))
+        for k, make in parsers.items():
+            t, n1 = timed(lambda: chunks(make, stream))
+            t_chunks[k].append(t)
+            t, n2 = timed(lambda: one_feed(make, stream))
+            t_whole[k].append(t)
+            t, n3 = timed(lambda: bytewise(make, part))
+            t_byte[k].append(t)
+            delivered.setdefault(k, set()).update({n1, n2})
+        t, n_theirs = timed(lambda: pyubx2_reader(stream))
+        t_pyubx2.append(t)
+    for k, counts in delivered.items():
+        assert counts == {frames}, (k, counts, frames)
+    mb = len(stream) / 1e6
+    ours = "ours"
+    revs = [k for k in parsers if k != ours]
 
-    part = stream[:200_000]
-    singles = [part[i:i + 1] for i in range(len(part))]
-    t_byte, _ = best_of(args.repeat, lambda: ours_bytewise(singles))
-    rate = len(part) / t_byte
-    print("\n2. byte by byte, feed(one byte) per call, as the UART2 RX ISR does")
-    print(f"   {rate:,.0f} bytes/s = {1e6 / rate:.2f} us per byte; "
-          f"{rate / 5760:,.0f} x the 5,760 bytes/s of 57600 baud "
-          f"({5760 / rate:.2%} of one core in real time)")
-    print("\n(2-core machine shared with other jobs: absolute figures are noisy; the ratio, "
-          "measured in the same process, is the figure to compare)")
+    def line(label: str, text: str) -> None:
+        print(f"   {label:19s}: {text}")
+
+    def speed(t: list[float]) -> str:
+        return (f"{mb / min(t):6.2f} MB/s = {len(stream) / min(t):12,.0f} bytes/s  "
+                f"({frames / min(t):,.0f} frames/s)")
+
+    def ratio(slow: list[float], fast: list[float], digits: int = 1) -> str:
+        med, lo, hi = _ratios(slow, fast)
+        return (f"{med:6.{digits}f} x  (median of the rounds' ratios; range {lo:.{digits}f} .. "
+                f"{hi:.{digits}f})")
+
+    print(f"\n1. big chunks, checksums checked and every field decoded "
+          f"({args.repeat} interleaved rounds; speeds: the best round)")
+    line("ours, 4 KiB chunks", speed(t_chunks[ours]))
+    line("ours, one feed", f"{mb / min(t_whole[ours]):6.2f} MB/s")
+    line("pyubx2 UBXReader", speed(t_pyubx2))
+    line("ratio ours/pyubx2", ratio(t_pyubx2, t_chunks[ours]))
+    line("frames delivered", f"ours {frames:,} of {frames:,}, pyubx2 {n_theirs:,}"
+         + ("" if n_theirs == frames else
+            "  (pyubx2 reads a noise byte '$' or 0xD3 plus the next byte as a header and drops "
+            "both, losing the B5 of the frame behind it)"))
+    for k in revs:
+        print(f"   {k}, in the same rounds:")
+        line("rev, 4 KiB chunks", speed(t_chunks[k]))
+        line("rev, one feed", f"{mb / min(t_whole[k]):6.2f} MB/s")
+        line("ratio rev/pyubx2", ratio(t_pyubx2, t_chunks[k]))
+        line("ratio ours/rev", ratio(t_chunks[k], t_chunks[ours], 2))
+
+    print(f"\n2. byte by byte, feed(ONE_BYTE[b]) per call, as the U2RX ISR does "
+          f"(the first {len(part):,} bytes)")
+    for k in parsers:
+        rate = len(part) / min(t_byte[k])
+        line("ours" if k == ours else "rev", f"{rate:12,.0f} bytes/s = {1e6 / rate:.3f} us per byte; "
+             f"{rate / 5760:,.0f} x the 5,760 bytes/s of 57600 baud ({5760 / rate:.2%} of one core "
+             f"in real time)")
+    for k in revs:
+        line("ratio ours/rev", ratio(t_byte[k], t_byte[ours], 2))
+    print("\n(2-core machine shared with other jobs: absolute figures are noisy; the ratios, "
+          "measured in the same process, are the figures to compare)")
     return 0
 
 
