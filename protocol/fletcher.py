@@ -63,7 +63,7 @@ def fletcher8(data: bytes | bytearray | memoryview, state: tuple[int, int] = (0,
     w = fletcher8_u2(data)
     a0, b0 = state
     # B after n more bytes = B0 + n*A0 + B of the new bytes.
-    return (a0 + w) & 0xFF, (b0 + len(data) * a0 + (w >> 8)) & 0xFF
+    return (a0 + (w & 0xFF)) & 0xFF, (b0 + len(data) * a0 + (w >> 8)) & 0xFF
 
 
 class Fletcher8:
