@@ -208,7 +208,8 @@ def test_the_vcd_holds_the_mcu_waveforms(tmp_path):
     b.run(0.1)
     b.close()
     text = vcd.read_text()
-    assert "$timescale" in text and "T1" in text and "uart1" in text
+    assert "$timescale" in text and " T1_ISR $end" in text and " U1TX_byte $end" in text
+    assert (tmp_path / "run.gtkw").exists(), "the GTKWave save file beside the VCD"
 
 
 def test_the_vcd_has_the_esc_pulses(tmp_path):

@@ -66,8 +66,11 @@ def test_vcd_export_has_scopes_per_source_and_states_the_timescale(tmp_path):
     export_vcd(trc, vcd)
     text = open(vcd).read()
     assert "$timescale 1 ns $end" in text and "Fcy = 7372800 Hz" in text
-    assert "$scope module irq $end" in text and "$scope module T1 $end" in text
-    assert "in_service" in text and "$var integer 3" in text and "ipl" in text
+    assert "$scope module irq $end" in text and "$var wire 1 " in text
+    # one name per 1-bit variable (sigrok ignores scopes); the IPL a real (sigrok 0.5 stops at
+    # the first multi-digit `b` vector: vcd_writer.py)
+    assert " T1_IF $end" in text and " T1_ISR $end" in text and " T2_ISR $end" in text
+    assert "$var real 64" in text and " ipl $end" in text and "$var integer" not in text
     # T1's flag rises at cycle 2000 = 271267 ns
     assert "#271267" in text
     export_vcd(trc, str(tmp_path / "c.vcd"), unit="cycle")
@@ -106,8 +109,8 @@ def test_vcd_has_pwm_i2c_uart_and_gpio_signals(tmp_path):
     m.stop_trace()
     export_vcd(trc, str(tmp_path / "all.vcd"))
     text = open(tmp_path / "all.vcd").read()
-    for name in ("PWM1H", "SCL", "SDA", "tx_busy", "RB0"):
-        assert name in text, name
+    for name in ("PWM1H", "SCL", "SDA", "U1TX_busy", "U1TX_byte", "RB0", "U1TX"):
+        assert f" {name} $end" in text, name
 
 
 def test_same_inputs_give_identical_trace_bytes_and_stats(tmp_path):
