@@ -1,7 +1,7 @@
 """`airship-emu`: the gondola on the emulated dsPIC, the plant and the links (docs/gondola.md).
 
     airship-emu run --scenario NAME|FILE [--duration S] [--seed N] [--out DIR] [--realtime]
-                    [--speed X] [--tap STREAM=FILE ...] [--vcd FILE] [--plant inprocess|pty]
+                    [--speed X] [--tap STREAM=FILE ...] [--vcd FILE] [--timeline FILE] [--plant inprocess|pty]
                     [--gps PORT|FILE] [--peer NAME] [--set section.key=value ...]
     airship-emu serve --scenario NAME|FILE [--speed X] [--duration S] [--out DIR] [--tap ...]
                     [--vcd FILE] [--plant inprocess|pty] [--gps PORT|FILE] [--set ...]
@@ -54,6 +54,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--peer", default="auto", help=f"the in-process ground peer ({', '.join(peer_names())}; "
                      "auto: the ground station's core if the scenario has [groundstation], else scripted)")
     run.add_argument("--no-plots", action="store_true", help="skip the PNG plots in --out")
+    run.add_argument("--timeline", metavar="FILE", help="write the interrupt timeline as Chrome trace-event "
+                     "JSON (ui.perfetto.dev; the event trace is kept as FILE.mcutrace unless --vcd keeps it)")
     run.add_argument("--quiet", action="store_true", help="print nothing (summary.json only)")
     serve = sub.add_parser("serve", help="real time, radio and camera on pseudo-terminals")
     _common(serve)
@@ -101,7 +103,7 @@ def _main(argv) -> int:
             run_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
                          out_dir=args.out, realtime=args.realtime, speed=args.speed, taps=taps,
                          vcd=args.vcd, plant=args.plant, peer=args.peer, gps=args.gps, quiet=args.quiet,
-                         plots=not args.no_plots)
+                         plots=not args.no_plots, timeline=args.timeline)
         else:
             from .bench.serve import serve_scenario
             serve_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,

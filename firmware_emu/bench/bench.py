@@ -31,6 +31,7 @@ from typing import Callable
 
 from firmware_emu import board as wiring
 from firmware_emu.mcu import MCU, Clock, Wire
+from firmware_emu.mcu.trace.probes import attach_probes
 from firmware_emu.mcu.trace.vcd_export import export_vcd
 from plant.config import plant_from_scenario
 from protocol import link, ubx
@@ -55,6 +56,12 @@ from .truth_feed import TruthFeed
 __all__ = ["Bench", "Wires", "BoardContext", "PLANT_MODES"]
 
 PLANT_MODES = ("inprocess", "pty")
+# the board's names for the MCU's pins, shown in the VCD's GTKWave save file (board.py)
+PIN_ALIASES = {wiring.RELAY_MOTOR1: "relay_motor1", wiring.RELAY_MOTOR2: "relay_motor2",
+               wiring.LED_GPS_FIX: "led_gps_fix", wiring.LED_STATUS: "led_status",
+               wiring.PWM_MOTOR1: "esc1", wiring.PWM_MOTOR2: "esc2", "IC1": "anemometer",
+               "U1TX": "radio_tx", "U1RX": "radio_rx", "U2TX": "gps_rx_pin", "U2RX": "gps_tx_pin",
+               "SCL": "compass_scl", "SDA": "compass_sda"}
 
 
 @dataclass
@@ -97,11 +104,15 @@ class Bench:
     def __init__(self, scenario: Scenario, *, plant: str = "inprocess", peer=None,
                  ground: str = "peer", make_board: Callable | None = None,
                  taps: dict[str, str] | None = None, vcd: str | None = None,
-                 gps: str | None = None):
+                 gps: str | None = None, timeline: str | None = None, trace: str | None = None):
         """`ground`: "peer" (an in-process peer in the PeerSlot; `peer` defaults to the one
         `--peer auto` picks: the scripted peer for `[[script]]`, else the ground station's core
         for `[groundstation]`) or "external" (serve mode attaches ptys to the ground ends).
-        `make_board(BoardContext)`: builds devices and firmware (default: the gondola's)."""
+        `make_board(BoardContext)`: builds devices and firmware (default: the gondola's).
+        `vcd`, `timeline`: write the MCU's waveforms (VCD + GTKWave save file) and its interrupt
+        timeline (Chrome trace-event JSON) at close(), from the event trace kept at `trace`
+        (default: the VCD's, else the timeline's name + ".mcutrace"); `trace` alone keeps just
+        the trace (firmware_emu.testing reads it)."""
         if plant not in PLANT_MODES:
             raise ValueError(f"--plant: expected one of {', '.join(PLANT_MODES)}, got {plant!r}")
         self.scenario = scenario
@@ -177,6 +188,8 @@ class Bench:
             wire, baud = streams[stream]
             self.taps.append(Tap(stream, wire, baud, path))
         self.vcd = vcd
+        self.timeline = timeline
+        self.trace_path = trace or next((p + ".mcutrace" for p in (vcd, timeline) if p), None)
         self._trace_path = None
         # the plant
         self.plant_mode = plant
@@ -197,9 +210,10 @@ class Bench:
         if self.started:
             return
         self.started = True
-        if self.vcd is not None:
-            self._trace_path = self.vcd + ".mcutrace"
-            self.mcu.trace_to(self._trace_path, pwm_edges=True)     # the ESC pulses too
+        if self.trace_path is not None:
+            self._trace_path = self.trace_path
+            tr = self.mcu.trace_to(self._trace_path, pwm_edges=True)     # the ESC pulses too
+            attach_probes(self.mcu, tr)       # UART pins, FIFO depths, idle and busy-waits
         self.lockstep.start()            # truth for [0, step] before anything can ask
         self.faults.start(self.mcu.sched, self.fcy_hz, self.board)
         if self.gps_replay is not None:
@@ -341,7 +355,12 @@ class Bench:
                 self.gps_port.close()
             if self._trace_path is not None:
                 self.mcu.stop_trace()
-                export_vcd(self._trace_path, self.vcd)
+                if self.vcd is not None:
+                    export_vcd(self._trace_path, self.vcd, pin_aliases=PIN_ALIASES)
+                if self.timeline is not None:
+                    from firmware_emu.mcu.trace.perfetto_export import export_timeline
+                    export_timeline(self._trace_path, self.timeline,
+                                    entry_latency_cycles=self.mcu.cpu.entry_latency_cycles)
             close = getattr(self.board, "close", None)
             if close is not None:
                 close()

@@ -91,7 +91,7 @@ def _json_default(v):
 
 def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=(), out_dir="out",
                  realtime=False, speed=1.0, taps=None, vcd=None, plant="inprocess", peer="auto",
-                 gps=None, make_board=None, quiet=False, plots=True) -> dict:
+                 gps=None, make_board=None, quiet=False, plots=True, timeline=None, trace=None) -> dict:
     """Build, run and summarise; returns the summary (also written to out_dir/summary.json).
     A plant link that fails mid-run (`--plant pty`, the plant process died) ends the run: the
     outputs of what ran are written, with the summary's "error", then the PlantLinkError is
@@ -114,7 +114,7 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             log = LogWriter(os.path.join(out_dir, FLIGHT_LOG))
         try:
             bench = Bench(scenario, plant=plant, peer=make_peer(peer_name, scenario, log), taps=taps,
-                          vcd=vcd, gps=gps, make_board=make_board)
+                          vcd=vcd, gps=gps, make_board=make_board, timeline=timeline, trace=trace)
         except BaseException:
             if log is not None:
                 log.close()
