@@ -9,3 +9,4 @@ settings.register_profile(
 )
 settings.register_profile("dev", deadline=None, max_examples=1000)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+pytest_plugins = ["pytester"]      # tests/firmware_emu/testing/test_plugin.py runs a user's pytest

@@ -3,7 +3,7 @@ time, its busy-waits, and the CPU load per window, as numpy arrays.
 
 Main idles from a `yield IDLE` until an interrupt is taken (the CPU model counts that time as
 idle, cpu.py `_account`); the IDLE record spans to when main ran again, after the ISRs, so the
-idle part is the record's start up to the first ISR vector after it. CPU load = 1 - idle share,
+idle part is the record's start up to the first ISR vector (or IPL rise) after it. CPU load = 1 - idle share,
 the summary's `cpu.load` (exactly, over the same span: tests/firmware_emu/testing).
 """
 from __future__ import annotations
@@ -21,9 +21,15 @@ def idle_intervals(t, runs):
     if not len(c) and not t.mask("END").any():
         return None               # not a trace with the probes: main's time is not in it
     start = c - v.astype(np.int64)
-    top = np.sort(runs.vector[runs.depth == 1])
-    k = np.searchsorted(top, start, "left")
-    first = np.where(k < len(top), top[np.minimum(k, max(len(top) - 1, 0))], c) if len(top) else c
+    # idle ends when the CPU takes an interrupt: a run's vector, or an IPL rise (main, idle,
+    # cannot raise it; the rise is there even for an interrupt taken just before the trace
+    # stopped, whose run has no ISR_ENTER yet)
+    ic, iv = t.select("IPL")
+    iv = iv.astype(np.int64)
+    rises = ic[iv > np.concatenate([[0], iv[:-1]])] if len(ic) else ic
+    taken = np.union1d(runs.vector[runs.depth == 1], rises)
+    k = np.searchsorted(taken, start, "left")
+    first = np.where(k < len(taken), taken[np.minimum(k, max(len(taken) - 1, 0))], c) if len(taken) else c
     return start, np.minimum(c, first)
 
 

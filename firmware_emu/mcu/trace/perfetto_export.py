@@ -107,7 +107,7 @@ def timeline_events(trace_path, entry_latency_cycles=DEFAULT_ENTRY_LATENCY_CYCLE
         lvl = int(level[i]) or 1
         used_levels.add(lvl)
         r = rises.get(src, np.zeros(0, dtype=np.int64))
-        j = np.searchsorted(r, runs.enter[i], "right") - 1
+        j = np.searchsorted(r, runs.vector[i], "right") - 1
         req = int(r[j]) if j >= 0 else None
         args = {"request_cycle": req, "vector_cycle": int(runs.vector[i]), "entry_cycle": int(runs.enter[i]),
                 "exit_cycle": int(runs.exit[i]), "latency_cycles": (int(runs.enter[i]) - req) if req is not None else None,
