@@ -54,7 +54,9 @@ class _RigFlier:
 def _airship_rig_flier(request, tmp_path_factory):
     keep = request.config.getoption("--airship-rig-keep")
     if keep:
-        worker = os.environ.get("PYTEST_XDIST_WORKER", "main")
+        # this process's xdist worker ("gw0", ...; "main" without xdist): from the config, not
+        # the environment, which a pytest started by a test would inherit
+        worker = getattr(request.config, "workerinput", {}).get("workerid", "main")
         base = os.path.join(keep, worker)
         os.makedirs(base, exist_ok=True)
     else:
