@@ -60,7 +60,7 @@ PLANT_MODES = ("inprocess", "pty")
 PIN_ALIASES = {wiring.RELAY_MOTOR1: "relay_motor1", wiring.RELAY_MOTOR2: "relay_motor2",
                wiring.LED_GPS_FIX: "led_gps_fix", wiring.LED_STATUS: "led_status",
                wiring.PWM_MOTOR1: "esc1", wiring.PWM_MOTOR2: "esc2", "IC1": "anemometer",
-               "U1TX": "radio_tx", "U1RX": "radio_rx", "U2TX": "gps_rx_pin", "U2RX": "gps_tx_pin",
+               "U1TX": "to_radio", "U1RX": "from_radio", "U2TX": "to_gps", "U2RX": "from_gps",
                "SCL": "compass_scl", "SDA": "compass_sda"}
 
 

@@ -16,7 +16,7 @@ Scopes (GTKWave's tree; sigrok's channels are the 1-bit ones, in this order):
                                  (16 (UxBRG + 1) cycles) for TX, the far end's baud for RX
                                  (probes.py records the wires); so a baud mismatch is visible.
                                  A trace without the probes draws TX from its BYTE records and
-                                 has no RX pins.
+                                 leaves the RX pins out (their received bytes are in `uart`).
            SCL SDA               the I2C bus, bit by bit (i2c.py); where SDA changes in the cycle
                                  SCL falls (hold) the trace knows the order, not the time within
                                  the cycle: in unit "ns" each later pin change of one cycle is
@@ -231,11 +231,14 @@ def export_vcd(trace_path, vcd_path, unit="ns", pin_aliases=None, gtkw=True):
     # -- pins -----------------------------------------------------------------------------------
     sig_names = t.names_of("SIGNAL", "sig.")
     pins = {}
+    probed = t.mask("END").any()          # recorded with the bench's probes: every wire is in it
     for pin in UART_PINS:
         edges = _frame_edges(t, LINE_PREFIX + pin)
         if edges is None and pin.endswith("TX"):
             edges = _tx_from_bytes(t, f"uart{pin[1]}")
-        # every UART pin is drawn, idle (high) when nothing crossed it
+        if edges is None and not probed:
+            continue                      # an RX pin the trace cannot draw (no probes): left out
+        # with the probes every UART pin is drawn, idle (high) when nothing crossed it
         pins[pin] = ("frames", edges if edges is not None else (np.zeros(0), np.zeros(0, dtype=np.int8),
                                                                   np.zeros(0, dtype=np.int64)))
     for name in sig_names:

@@ -20,6 +20,7 @@ from .runs import CHECKOUT
 
 SIGROK = shutil.which("sigrok-cli")
 VCD2FST, FST2VCD = shutil.which("vcd2fst"), shutil.which("fst2vcd")
+GTKWAVE, XVFB_RUN = shutil.which("gtkwave"), shutil.which("xvfb-run")
 needs_sigrok = pytest.mark.skipif(SIGROK is None, reason="sigrok-cli is not installed (Debian: apt-get install sigrok-cli)")
 needs_gtkwave = pytest.mark.skipif(VCD2FST is None or FST2VCD is None,
                                    reason="GTKWave's vcd2fst/fst2vcd are not installed (Debian: apt-get install gtkwave)")
@@ -137,6 +138,32 @@ def test_gtkwave_reads_every_change_of_the_vcd(run, tmp_path):
     for name, waveform in ours.items():
         assert theirs[name] == waveform, name
     assert sum(len(w) for w in ours.values()) > 50_000
+
+
+GTKWAVE_LIST_TRACES = """
+set n [gtkwave::getTotalNumTraces]
+for {set i 0} {$i < $n} {incr i} {
+  puts "TRACE [format %x [gtkwave::getTraceFlagsFromIndex $i]] [gtkwave::getTraceNameFromIndex $i]"
+}
+gtkwave::/File/Quit
+"""
+
+
+@pytest.mark.skipif(GTKWAVE is None or XVFB_RUN is None,
+                    reason="gtkwave or xvfb-run is not installed (Debian: apt-get install gtkwave xvfb)")
+def test_gtkwave_opens_the_save_file_with_the_groups_and_the_board_s_names(run, tmp_path):
+    script = tmp_path / "list.tcl"
+    script.write_text(GTKWAVE_LIST_TRACES)
+    out = subprocess.run([XVFB_RUN, "-a", GTKWAVE, "-S", str(script), str(gtkw_path(run.vcd))],
+                         capture_output=True, text=True, timeout=300, cwd=tmp_path)   # found from the save file
+    traces = [line.split(" ", 2)[1:] for line in out.stdout.splitlines() if line.startswith("TRACE ")]
+    groups = [name for flags, name in traces if flags == "800200"]
+    assert groups == ["Interrupts", "Timers", "UARTs", "I2C", "PWM", "GPIO", "Events"], out.stdout[-2000:]
+    names = {name for flags, name in traces}
+    assert {"from_gps", "to_radio", "esc1", "anemometer", "T1_ISR", "ipl"} <= names
+    shown = [name for flags, name in traces if flags in ("28", "40020")]
+    declared = [t for t in _vcd_tokens(str(run.vcd)) if t.kind is TokenKind.VAR]
+    assert len(shown) == len(declared), "GTKWave shows every variable of the VCD"
 
 
 @needs_sigrok
