@@ -5,6 +5,7 @@ specific force at the gondola from the plant's truth (level at rest: f = (0, 0, 
 read 2.50 V; nose up by theta: fx = g sin theta). About 55 ADC codes per g, as the thesis's
 512 -> 567 says. Noise 2 mg rms (an ADXL-class 200 ug/sqrt(Hz) over a 50 Hz filter, rounded up),
 below one ADC code (18 mg): the ADC's quantisation dominates. Outputs clip at the supply rails.
+Fault target `accelerometer` (analog_fault.py; `axis` picks x, y or both), by the time asked about.
 """
 from __future__ import annotations
 
@@ -12,6 +13,8 @@ from dataclasses import dataclass
 from typing import Callable
 
 from firmware_emu import board
+from firmware_emu.devices.analog_fault import AnalogFault
+from firmware_emu.devices.fault_timeline import FaultTimeline
 from firmware_emu.devices.noise import GridNoise
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.truth_access import component_reader
@@ -55,19 +58,30 @@ class Accelerometer:
         cell_s = 1.0 / (2.0 * p.bandwidth_hz)
         self._noise_x = GridNoise(seed, "accelerometer.x", p.noise_g, cell_s)
         self._noise_y = GridNoise(seed, "accelerometer.y", p.noise_g, cell_s)
+        self.faults = FaultTimeline()
 
-    def _volts(self, f_mps2: float, bias_g: float, noise_g: float) -> float:
+    fault_settings = AnalogFault
+
+    def set_fault(self, fault: AnalogFault | None, t_s: float) -> None:
+        """Fault target `accelerometer`: `fault` on the axis it names from t_s (None: normal)."""
+        self.faults.set(fault, t_s)
+
+    def _volts(self, f_mps2: float, bias_g: float, noise_g: float, t_s: float, axis: str) -> float:
         p = self.params
         v = p.zero_v + p.sensitivity_v_per_g * (f_mps2 / p.gravity_mps2 + bias_g + noise_g)
+        if self.faults:
+            fault, start_s = self.faults.at(t_s)
+            if fault is not None and fault.axis in (axis, "both"):
+                return fault.volts(v, t_s - start_s, p.sensitivity_v_per_g, p.output_min_v, p.output_max_v)
         return min(max(v, p.output_min_v), p.output_max_v)
 
     def x_volts(self, t_s: float) -> float:
         f = self._fx_at(t_s)
-        return self._volts(f, self.params.bias_x_g, self._noise_x.value(t_s))
+        return self._volts(f, self.params.bias_x_g, self._noise_x.value(t_s), t_s, "x")
 
     def y_volts(self, t_s: float) -> float:
         f = self._fy_at(t_s)
-        return self._volts(f, self.params.bias_y_g, self._noise_y.value(t_s))
+        return self._volts(f, self.params.bias_y_g, self._noise_y.value(t_s), t_s, "y")
 
     def attach(self, mcu, x_channel: int = board.ADC_ACCEL_X,
                y_channel: int = board.ADC_ACCEL_Y) -> "Accelerometer":

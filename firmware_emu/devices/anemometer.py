@@ -18,6 +18,11 @@ which pulls them one at a time; the iterator ends before the next sample, which 
 next. The speed therefore acts with at most one sample (20 ms) of delay: small against the
 periods (0.39-0.85 s) and against a real rotor's own lag (a distance constant of a few metres).
 The starting phase comes from the seed.
+
+Fault target `anemometer` (`AnemometerFault`, switched at a scheduler event, in force from the
+next 20 ms sample): "stall" stops the rotor (a seized bearing: no edges, the phase frozen);
+"spurious" adds pulses of `spurious_width_s` at random instants, `spurious_rate_hz` on average
+(Poisson; a bouncing reed contact or pickup on the long cable), on top of the true ones.
 """
 from __future__ import annotations
 
@@ -30,7 +35,7 @@ from firmware_emu.devices.noise import sequential_generator
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.truth_access import component_reader
 
-__all__ = ["AnemometerParams", "Anemometer", "TABLE_4_1", "PulseRate"]
+__all__ = ["AnemometerParams", "Anemometer", "AnemometerFault", "TABLE_4_1", "PulseRate"]
 
 # thesis table 4.1: (pulse period s, wind speed m/s)
 TABLE_4_1 = ((0.85, 1.0), (0.68, 2.0), (0.55, 2.75), (0.51, 3.0), (0.45, 3.32), (0.39, 3.69))
@@ -55,6 +60,21 @@ class AnemometerParams(DeviceParams):
                 "must be between 0 and 1", self.pulse_high_fraction)
         require(section, "update_interval_s", self.update_interval_s > 0, "must be > 0",
                 self.update_interval_s)
+
+
+@dataclass(frozen=True)
+class AnemometerFault(DeviceParams):
+    mode: str = "stall"                      # "stall" | "spurious"
+    spurious_rate_hz: float = 5.0
+    spurious_width_s: float = 0.001
+
+    def check(self, section: str) -> None:
+        require(section, "mode", self.mode in ("stall", "spurious"), "must be stall or spurious",
+                self.mode)
+        require(section, "spurious_rate_hz", self.spurious_rate_hz > 0, "must be > 0",
+                self.spurious_rate_hz)
+        require(section, "spurious_width_s", 0 < self.spurious_width_s < 0.02,
+                "must be in (0, 0.02) s", self.spurious_width_s)
 
 
 class PulseRate:
@@ -99,6 +119,16 @@ class Anemometer:
         self._f_hz = 0.0
         self._cycle = 0                  # cycle of the last sample
         self._level = 0
+        self._level_true = 0             # the true rotor switch's level (for spurious pulses)
+        self.fault: AnemometerFault | None = None
+        self.spurious_pulses = 0
+        self._fault_rng = sequential_generator(seed, "anemometer.fault")
+
+    fault_settings = AnemometerFault
+
+    def set_fault(self, fault: AnemometerFault | None, t_s: float) -> None:
+        """Fault target `anemometer`: in force from the next sample (None: back to normal)."""
+        self.fault = fault
 
     def speed_mps(self, t_s: float) -> float:
         ax, ay, _ = self._air_at(t_s)
@@ -122,11 +152,50 @@ class Anemometer:
         self._cycle = now
         self._f_hz = self.rate.frequency_hz(self.speed_mps(now / self._fcy))
         end = now + self._interval_cycles
+        fault = self.fault
+        if fault is not None:
+            if fault.mode == "stall":
+                self._f_hz = 0.0
+            else:
+                self._spurious(now, end, fault)
+                mcu.sched.at(end, self._sample)
+                return
         if self._f_hz > 0.0:
             edges = self._edges(now, end)
             if edges:
                 mcu.ic1.attach(iter(edges))
         mcu.sched.at(end, self._sample)
+
+    def _spurious(self, start: int, end: int, fault: AnemometerFault) -> None:
+        """The true edges of [start, end) with the spurious pulses laid over them (a pulse is a
+        rising edge and a falling one `spurious_width_s` later; the line is the OR of both)."""
+        true = self._edges(start, end) if self._f_hz > 0.0 else []
+        extra = []
+        rng = self._fault_rng
+        n = int(rng.poisson(fault.spurious_rate_hz * (end - start) / self._fcy))
+        width = max(1, round(fault.spurious_width_s * self._fcy))
+        # each pulse ends inside the interval (the next sample attaches the next edges)
+        for c in sorted(int(x) for x in rng.integers(start, end - width - 1, n)):
+            extra.append((c, 1))
+            extra.append((c + width, 0))
+        self.spurious_pulses += n
+        # the OR of two pulse trains: count the sources holding the line high
+        events = sorted([(c, lv, 0) for c, lv in true] + [(c, lv, 1) for c, lv in extra])
+        high = [self._level_true, 0]
+        level = 1 if any(high) else 0
+        out = []
+        for c, lv, src in events:
+            if src == 1:
+                high[1] += 1 if lv else -1
+            else:
+                high[0] = lv
+            new = 1 if high[0] or high[1] > 0 else 0
+            if new != level:
+                out.append((c, new))
+                level = new
+        self._level_true = high[0]
+        if out:
+            self._mcu.ic1.attach(iter(out))
 
     def _threshold_phase(self, n: int) -> float:
         """Phase of threshold n: even n = rising edge at revolution n/2, odd = its falling edge."""
@@ -148,6 +217,7 @@ class Anemometer:
                 break
             level = 0 if n & 1 else 1
             out.append((c, level))
+            self._level_true = level
             self.pulses += level
             n += 1
         self._next_n = n

@@ -20,6 +20,11 @@ brightest pixel of a 1000 x 1000 image, the airship's ultra-bright LED, and send
 - The tracker's clock `time_ms` (a different computer, so its own epoch and rate: `clock_start_ms`,
   `clock_drift_ppm`), wrapping at 2^32; the frame counter wraps at 2^16. The packet's first byte
   leaves `latency_s` after the exposure.
+
+Fault target `camera` (`CameraFault`, from the next frame): "no_packets" (the tracker's program
+has stopped or its cable is out: nothing on the line; the frame counter still advances, as the
+camera's frames go on) or "lost" (the tracker cannot find the LED: packets flow with valid = 0,
+the position holding its last value, as for a target out of the image).
 """
 from __future__ import annotations
 
@@ -34,7 +39,7 @@ from firmware_emu.devices.noise import sequential_generator
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.serial_tx import SerialTransmitter
 
-__all__ = ["CameraParams", "CameraTracker"]
+__all__ = ["CameraParams", "CameraTracker", "CameraFault"]
 
 
 @dataclass(frozen=True)
@@ -65,6 +70,15 @@ class CameraParams(DeviceParams):
         require(section, "start_s", self.start_s >= 0, "must be >= 0", self.start_s)
 
 
+@dataclass(frozen=True)
+class CameraFault(DeviceParams):
+    mode: str = "lost"                       # "lost" | "no_packets"
+
+    def check(self, section: str) -> None:
+        require(section, "mode", self.mode in ("lost", "no_packets"), "must be lost or no_packets",
+                self.mode)
+
+
 class CameraTracker:
     def __init__(self, params: CameraParams = CameraParams(), seed: int = 0,
                  truth_at: Callable | None = None) -> None:
@@ -84,6 +98,14 @@ class CameraTracker:
         self._prev_valid: tuple[int, int] | None = None
         self.last_packet: dict | None = None
         self._tx = None
+        self.fault: CameraFault | None = None
+        self.frames_not_sent = 0
+
+    fault_settings = CameraFault
+
+    def set_fault(self, fault: CameraFault | None, t_s: float) -> None:
+        """Fault target `camera`: in force from the next frame (None: back to normal)."""
+        self.fault = fault
 
     def project(self, t_s: float) -> tuple[float, float] | None:
         """The LED's ideal image position (u, v) in pixels at t_s, None if at or below the camera."""
@@ -118,7 +140,10 @@ class CameraTracker:
         now = self._sched.now
         t = now / self._fcy
         packet = self.measure(t)
-        self._tx.send(camera_packets.encode(packet), now + self._latency_cycles)
+        if self.fault is not None and self.fault.mode == "no_packets":
+            self.frames_not_sent += 1
+        else:
+            self._tx.send(camera_packets.encode(packet), now + self._latency_cycles)
         nxt = self._first_cycle + round(self.frame * self._period_cycles)
         self._sched.at(max(nxt, now + 1), self._exposure)
 
@@ -128,6 +153,8 @@ class CameraTracker:
         uv = self.project(t_s)
         n = p.image_px
         valid = 0
+        if self.fault is not None and self.fault.mode == "lost":
+            uv = None
         if uv is not None:
             u, v = uv
             if p.pixel_noise_px:

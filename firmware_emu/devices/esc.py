@@ -23,16 +23,26 @@ Like real hobby ESCs:
   `relay_operate_time_s` after the pin. Switching while the motor turns reverses the set point;
   the rotor runs down through zero and up the other way (motor.py); such reversals are counted.
 `thrust_n(t_s)` is what the bench feeds the plant, signed along +x body.
+
+Fault targets `motor1`, `motor2` (`MotorFault`, switched at a scheduler event):
+- "dead": the motor gives no thrust from the fault on (a burnt winding, a lost propeller);
+- "thrust_loss": it gives (1 - `loss_fraction`) of its thrust (a damaged propeller);
+  both act on the output at once (the rotor's inertia is left out: [check]);
+- "stuck_duty": the ESC drives the motor at command `duty` (0..1) whatever the pulses say,
+  armed or not (a failed ESC input stage), through the motor's lag;
+- "relay_stuck": the relay's contacts stay at `direction` ("forward" or "reverse") whatever
+  the pin says (welded contacts); from the fault on the motor turns that way.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from firmware_emu import board
+from firmware_emu.devices.fault_timeline import FaultTimeline
 from firmware_emu.devices.motor import BrushlessMotor
 from firmware_emu.devices.params import DeviceParams, require
 
-__all__ = ["MotorParams", "ESC"]
+__all__ = ["MotorParams", "ESC", "MotorFault"]
 
 
 @dataclass(frozen=True)
@@ -71,6 +81,27 @@ class MotorParams(DeviceParams):
                 self.relay_operate_time_s)
 
 
+@dataclass(frozen=True)
+class MotorFault(DeviceParams):
+    mode: str = "dead"                       # dead | thrust_loss | stuck_duty | relay_stuck
+    loss_fraction: float = 0.5
+    duty: float = 0.5
+    direction: str = "forward"
+
+    def check(self, section: str) -> None:
+        require(section, "mode", self.mode in ("dead", "thrust_loss", "stuck_duty", "relay_stuck"),
+                "must be dead, thrust_loss, stuck_duty or relay_stuck", self.mode)
+        require(section, "loss_fraction", 0 < self.loss_fraction <= 1, "must be in (0, 1]",
+                self.loss_fraction)
+        require(section, "duty", 0 <= self.duty <= 1, "must be in [0, 1]", self.duty)
+        require(section, "direction", self.direction in ("forward", "reverse"),
+                "must be forward or reverse", self.direction)
+
+    @property
+    def thrust_factor(self) -> float:
+        return 0.0 if self.mode == "dead" else 1.0 - self.loss_fraction if self.mode == "thrust_loss" else 1.0
+
+
 _PWM_PINS = {1: board.PWM_CHANNEL_MOTOR1, 2: board.PWM_CHANNEL_MOTOR2}
 _RELAY_PINS = {1: board.RELAY_MOTOR1, 2: board.RELAY_MOTOR2}
 
@@ -97,6 +128,25 @@ class ESC:
         # rejected_pulses: times the input went from a valid pulse to an out-of-range one
         self.stats = {"arms": 0, "disarms": 0, "rejected_pulses": 0, "reversals_while_spinning": 0}
         self._mcu = None
+        self.fault: MotorFault | None = None
+        self._output = FaultTimeline()      # thrust factors of dead / thrust_loss, by time
+        self._pin_direction = 1             # where the relay pin puts the contacts
+
+    fault_settings = MotorFault
+
+    def set_fault(self, fault: MotorFault | None, t_s: float) -> None:
+        """Fault target `motor1` / `motor2` from t_s (None: back to normal); called at t_s."""
+        self._advance(t_s)
+        old, self.fault = self.fault, fault
+        out = fault if fault is not None and fault.mode in ("dead", "thrust_loss") else None
+        if out is not None or self._output:
+            self._output.set(out, t_s)
+        stuck_relay = fault is not None and fault.mode == "relay_stuck"
+        if stuck_relay or (old is not None and old.mode == "relay_stuck"):
+            self._relay(t_s, (-1 if fault.direction == "reverse" else 1) if stuck_relay
+                        else self._pin_direction, forced=True)
+        if (fault is not None and fault.mode == "stuck_duty") or (old is not None and old.mode == "stuck_duty"):
+            self._drive(t_s)
 
     # -- wiring ---------------------------------------------------------------------------------
     def attach(self, mcu, channel: int | None = None, relay_pin: str | None = None) -> "ESC":
@@ -105,7 +155,7 @@ class ESC:
         self.channel = _PWM_PINS[self.motor_number] if channel is None else channel
         self.relay_pin = _RELAY_PINS[self.motor_number] if relay_pin is None else relay_pin
         self._t_s = mcu.sched.now / self._fcy
-        self.direction = self._direction(mcu.gpio.level(self.relay_pin))
+        self.direction = self._pin_direction = self._direction(mcu.gpio.level(self.relay_pin))
         mcu.pwm.on_change(self._on_pwm)
         mcu.gpio.watch(self.relay_pin, self._on_relay)
         self._check_cycles = max(1, round(self.params.input_check_period_s * self._fcy))
@@ -162,7 +212,11 @@ class ESC:
         if t_s > self._t_s:
             self._t_s = t_s
 
-    def _relay(self, t_s: float, direction: int) -> None:
+    def _relay(self, t_s: float, direction: int, forced: bool = False) -> None:
+        if not forced:
+            self._pin_direction = direction
+            if self.fault is not None and self.fault.mode == "relay_stuck":
+                return                     # the contacts do not move
         if direction == self.direction:
             return
         if abs(self.motor.speed(max(t_s, self._t_s))) > 0.05:
@@ -211,6 +265,8 @@ class ESC:
     def _drive(self, t_s: float) -> None:
         p = self.params
         c = self.command if self.armed else 0.0
+        if self.fault is not None and self.fault.mode == "stuck_duty":
+            c = self.fault.duty
         speed = 0.0 if c < p.dead_band else c ** (p.thrust_curve_exponent / 2.0)
         self.motor.set_target(max(t_s, self.motor.last_change_s), self.direction * speed)
 
@@ -218,6 +274,10 @@ class ESC:
     def thrust_n(self, t_s: float) -> float:
         """Thrust (N, + = forward along body x) at t_s: the bench samples it at each plant step."""
         self._advance(t_s)
+        if self._output:
+            fault, _ = self._output.at(t_s)
+            if fault is not None:
+                return self.motor.thrust_n(t_s) * fault.thrust_factor
         return self.motor.thrust_n(t_s)
 
     def speed(self, t_s: float) -> float:

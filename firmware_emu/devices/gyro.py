@@ -9,6 +9,8 @@ is 0.05 sqrt(40 pi / 2) = 0.40 deg/s rms, held over cells of 1 / (2 x 40 Hz) = 1
 firmware's 5 ms samples are correlated as a filtered output's are (averaging 4 of them does
 not divide the noise by 2). The thesis found this noise "substantial at low yaw-rates" (3.2.8).
 Both outputs are pure functions of time (the ADC evaluates them at its hold instants).
+Fault target `gyro` (analog_fault.py: bias step, drift, saturation, disconnected) acts on the
+rate output, by the time asked about (fault_timeline.py).
 """
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ from dataclasses import dataclass
 from typing import Callable
 
 from firmware_emu import board
+from firmware_emu.devices.analog_fault import AnalogFault
+from firmware_emu.devices.fault_timeline import FaultTimeline
 from firmware_emu.devices.noise import GridNoise
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.truth_access import component_reader
@@ -66,11 +70,22 @@ class Gyro:
         self._temp_noise = GridNoise(seed, "gyro.temperature", p.temperature_noise_v, cell_s)
         # everything but the true rate and the noise, in deg/s
         self._offset_dps = p.bias_dps + p.bias_tempco_dps_per_c * (p.temperature_c - 25.0)
+        self.faults = FaultTimeline()
+
+    fault_settings = AnalogFault
+
+    def set_fault(self, fault: AnalogFault | None, t_s: float) -> None:
+        """Fault target `gyro`: `fault` on the rate output from t_s (None: back to normal)."""
+        self.faults.set(fault, t_s)
 
     def rate_volts(self, t_s: float) -> float:
         p = self.params
         r_dps = math.degrees(self._yaw_rate_at(t_s))
         v = p.zero_v + p.sensitivity_v_per_dps * (r_dps + self._offset_dps + self._rate_noise.value(t_s))
+        if self.faults:
+            fault, start_s = self.faults.at(t_s)
+            if fault is not None:
+                return fault.volts(v, t_s - start_s, p.sensitivity_v_per_dps, p.output_min_v, p.output_max_v)
         return min(max(v, p.output_min_v), p.output_max_v)
 
     def temperature_volts(self, t_s: float) -> float:

@@ -41,6 +41,15 @@ Decisions where the datasheet is silent (stated, and tested):
   hard-iron offset, and noise per axis scaled so that heading noise is `heading_noise_deg` rms
   at 4 summed measurements (x sqrt(4 / n) otherwise). Offsets, hard iron and raw outputs are in
   the model's magnetometer counts.
+
+Fault target `compass` (`CompassFault`, switched at a scheduler event):
+- "no_ack": the part answers nothing: its address is NACKed (a dead part, a broken wire);
+- "stuck": every reading gives the same heading (`heading_tenths`, or -1: the output register
+  as it was when the fault began), as a part whose bridge has latched does;
+- "slow": a measurement ('A') takes `measure_ms` instead of 6 ms (a part out of specification);
+  reads before it is done get the previous output register (as for any early read);
+- "sda_low", "scl_low": the part holds that bus line low (a slave stuck mid-byte): the I2C
+  module sees every master event collide (SDA) or never end (SCL): mcu/peripherals/i2c.py.
 """
 from __future__ import annotations
 
@@ -54,7 +63,8 @@ from firmware_emu.devices.noise import sequential_generator
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.mcu.peripherals.i2c import I2CSlave
 
-__all__ = ["CompassParams", "HMC6352", "EXEC_TIME_S", "RAM_OP_MODE", "RAM_OUTPUT_MODE"]
+__all__ = ["CompassParams", "CompassFault", "HMC6352", "EXEC_TIME_S", "RAM_OP_MODE",
+           "RAM_OUTPUT_MODE"]
 
 RAM_OP_MODE = 0x74
 RAM_OUTPUT_MODE = 0x4E
@@ -119,6 +129,24 @@ class CompassParams(DeviceParams):
                 self.calibration_sample_hz)
 
 
+COMPASS_FAULT_MODES = ("no_ack", "stuck", "slow", "sda_low", "scl_low")
+
+
+@dataclass(frozen=True)
+class CompassFault(DeviceParams):
+    mode: str = "no_ack"
+    heading_tenths: int = -1                 # stuck: the value read (-1: what it read last)
+    measure_ms: float = 30.0                 # slow: time of one 'A' measurement
+
+    def check(self, section: str) -> None:
+        require(section, "mode", self.mode in COMPASS_FAULT_MODES,
+                f"must be one of {', '.join(COMPASS_FAULT_MODES)}", self.mode)
+        require(section, "heading_tenths", -1 <= self.heading_tenths <= 3599,
+                "must be -1 (the last reading) or 0..3599", self.heading_tenths)
+        require(section, "measure_ms", self.measure_ms > EXEC_TIME_S[0x41][2] * 1e3,
+                "must be longer than the datasheet's 6 ms", self.measure_ms)
+
+
 def _s16(msb: int, lsb: int) -> int:
     v = (msb << 8) | lsb
     return v - 0x10000 if v & 0x8000 else v
@@ -148,14 +176,34 @@ class HMC6352(I2CSlave):
                       "calibration_samples": 0}
         self._sched = None
         self._fcy = None
+        self._i2c = None
+        self.fault: CompassFault | None = None
+        self._stuck_output: bytes | None = None
         self._dec = math.radians(p.declination_deg)
         self._tan_inc = math.tan(math.radians(p.inclination_deg))
 
     # -- power and modes ------------------------------------------------------------------------
     def attach(self, mcu) -> "HMC6352":
         mcu.i2c.attach(self.params.i2c_address7, self)
+        self._i2c = mcu.i2c
         self.power_up(mcu.sched, mcu.fcy_hz)
         return self
+
+    fault_settings = CompassFault
+
+    def set_fault(self, fault: CompassFault | None, t_s: float) -> None:
+        """Fault target `compass` from now (None: back to normal)."""
+        old, self.fault = self.fault, fault
+        self._stuck_output = None
+        if fault is not None and fault.mode == "stuck":
+            self._settle(self._sched.now)
+            self._stuck_output = (self._output if fault.heading_tenths < 0
+                                  else fault.heading_tenths.to_bytes(2, "big"))
+        for mode, line in (("sda_low", "SDA"), ("scl_low", "SCL")):
+            was = old is not None and old.mode == mode
+            now_held = fault is not None and fault.mode == mode
+            if was != now_held and self._i2c is not None:
+                self._i2c.hold_low(line, now_held)
 
     def power_up(self, sched, fcy_hz: float) -> None:
         """Power-on state: RAM op mode from EEPROM 08, heading output, empty output register."""
@@ -247,7 +295,12 @@ class HMC6352(I2CSlave):
         value = self._output_value(raw_x, raw_y)
         self.stats["measurements"] += 1
         self._settle(now)
-        self._pending = (now + self._cycles(EXEC_TIME_S[0x41][2]), value.to_bytes(2, "big"))
+        f = self.fault
+        exec_s = f.measure_ms * 1e-3 if f is not None and f.mode == "slow" else EXEC_TIME_S[0x41][2]
+        out = value.to_bytes(2, "big")
+        if self._stuck_output is not None:
+            out = self._stuck_output
+        self._pending = (now + self._cycles(exec_s), out)
 
     def _settle(self, now: int) -> None:
         """Publish a finished measurement into the output register."""
@@ -275,7 +328,10 @@ class HMC6352(I2CSlave):
             self.stats["ignored_busy"] += 1
             return
         self.stats["commands"] += 1
-        self._busy_until = now + self._cycles(info[2])
+        exec_s = info[2]
+        if cmd == 0x41 and self.fault is not None and self.fault.mode == "slow":
+            exec_s = self.fault.measure_ms * 1e-3
+        self._busy_until = now + self._cycles(exec_s)
         ready = self._busy_until
         # reads answer the last command: a memory byte after 'r'/'g', measurement data otherwise
         self._context_data = cmd not in (0x72, 0x67)
@@ -343,6 +399,9 @@ class HMC6352(I2CSlave):
             self._execute(data, cycle)
 
     def i2c_address(self, read, cycle):
+        if self.fault is not None and self.fault.mode == "no_ack":
+            self.stats["nacked"] = self.stats.get("nacked", 0) + 1
+            return False
         self._end_write(cycle)               # a repeated START ends the write before it
         if read:
             self._reading = True

@@ -64,6 +64,18 @@ class SerialTransmitter:
         self.bytes_sent += len(data)
         return first
 
+    def drop_waiting(self) -> int:
+        """Forget the frames not yet started (the sender was reset); returns how many."""
+        now = self.sched.now
+        self._prune(now)
+        n = len(self._queued)
+        if n:
+            self.wire.retract(now)
+            self.bytes_sent -= n
+        self._queued.clear()
+        self._free = max(float(now), self._started_end)
+        return n
+
     def set_baud(self, baud: float) -> None:
         """From now on send at `baud`; frames not yet started are re-sent at the new rate."""
         if not baud > 0:

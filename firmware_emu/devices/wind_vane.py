@@ -11,6 +11,13 @@ V = 5.0 x from_deg / 360 (docs/architecture.md "Sensors"). Mounts:
 The vane itself is ideal (no inertia): it follows every gust, so a gusty wind spins it as the
 thesis saw (6.1). In a dead calm it rests at `calm_from_deg`. The noise is additive on the wire,
 so near north it can push the reading past 0 V or 5 V, where the ADC clips.
+
+Fault target `wind_vane` (`WindVaneFault`, by the time asked about): "stuck" holds the output
+at the voltage it had when the fault began (the vane's electronics latched, or the signal wire
+shorted onto a steady voltage); with `keep_cable_noise` the vane holds its direction but the
+cable's noise stays on top (a seized bearing on the noisy cable: then the ground station's
+stuck check, an unchanged code, cannot see it). "noisy" adds `noise_v` rms more white noise
+over `noise_bandwidth_hz` (a damaged cable screen or a loose connector).
 """
 from __future__ import annotations
 
@@ -19,11 +26,12 @@ from dataclasses import dataclass
 from typing import Callable, Literal
 
 from firmware_emu import board
+from firmware_emu.devices.fault_timeline import FaultTimeline
 from firmware_emu.devices.noise import GridNoise
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.truth_access import component_reader
 
-__all__ = ["WindVaneParams", "WindVane", "from_direction_deg"]
+__all__ = ["WindVaneParams", "WindVane", "WindVaneFault", "from_direction_deg"]
 
 _CALM_MPS = 1e-9
 
@@ -53,6 +61,19 @@ class WindVaneParams(DeviceParams):
         require(section, "hum_v", self.hum_v >= 0, "must be >= 0", self.hum_v)
 
 
+@dataclass(frozen=True)
+class WindVaneFault(DeviceParams):
+    mode: Literal["stuck", "noisy"] = "stuck"
+    keep_cable_noise: bool = False           # stuck: the cable's noise stays on the held direction
+    noise_v: float = 0.5                     # noisy: rms, on top of the cable's own
+    noise_bandwidth_hz: float = 500.0
+
+    def check(self, section: str) -> None:
+        require(section, "noise_v", self.noise_v > 0, "must be > 0", self.noise_v)
+        require(section, "noise_bandwidth_hz", self.noise_bandwidth_hz > 0, "must be > 0",
+                self.noise_bandwidth_hz)
+
+
 class WindVane:
     """`volts(t_s)` for AN3, a pure function of time."""
 
@@ -68,6 +89,20 @@ class WindVane:
         self._noise = GridNoise(seed, "wind_vane.cable", p.cable_noise_v,
                                 1.0 / (2.0 * p.noise_bandwidth_hz))
         self._hum_w = 2.0 * math.pi * p.hum_hz
+        self._seed = seed
+        self.faults = FaultTimeline()
+        self._fault_noise: dict = {}         # fault -> its GridNoise
+        self._stuck_deg: dict[float, float] = {}   # stuck fault's start -> the direction it holds
+        self._stuck_v: dict[float, float] = {}     # ... and the voltage
+
+    fault_settings = WindVaneFault
+
+    def set_fault(self, fault: WindVaneFault | None, t_s: float) -> None:
+        """Fault target `wind_vane` from t_s (None: back to normal); called at t_s."""
+        if fault is not None and fault.mode == "stuck":
+            self._stuck_deg[t_s] = self.direction_deg(t_s)
+            self._stuck_v[t_s] = self.volts(t_s)
+        self.faults.set(fault, t_s)
 
     def direction_deg(self, t_s: float) -> float:
         """What the vane points at (before the cable): degrees in [0, 360)."""
@@ -78,7 +113,29 @@ class WindVane:
 
     def volts(self, t_s: float) -> float:
         p = self.params
+        if self.faults:
+            return self._faulty_volts(t_s)
         v = p.full_scale_v * self.direction_deg(t_s) / 360.0 + self._noise.value(t_s)
+        if p.hum_v:
+            v += p.hum_v * math.sin(self._hum_w * t_s)
+        return v
+
+    def _faulty_volts(self, t_s: float) -> float:
+        p = self.params
+        fault, start_s = self.faults.at(t_s)
+        if fault is not None and fault.mode == "stuck":
+            if not fault.keep_cable_noise:
+                return self._stuck_v[start_s]
+            direction = self._stuck_deg[start_s]
+        else:
+            direction = self.direction_deg(t_s)
+        v = p.full_scale_v * direction / 360.0 + self._noise.value(t_s)
+        if fault is not None and fault.mode == "noisy":
+            noise = self._fault_noise.get(fault)
+            if noise is None:
+                noise = self._fault_noise[fault] = GridNoise(
+                    self._seed, "wind_vane.fault", fault.noise_v, 1.0 / (2.0 * fault.noise_bandwidth_hz))
+            v += noise.value(t_s)
         if p.hum_v:
             v += p.hum_v * math.sin(self._hum_w * t_s)
         return v

@@ -76,7 +76,7 @@ class DsPIC30F4011:
         self.reset("POR")
 
     def reset(self, cause="MCLR"):
-        """Reset of `cause` ("POR", "SWR", "WDT", "MCLR") now."""
+        """Reset of `cause` ("POR", "BOR", "SWR", "WDT", "MCLR") now."""
         if self.trace is not None:
             self.trace.reset(cause)
         rcon_before = self.sfr.values["RCON"]

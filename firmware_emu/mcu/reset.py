@@ -1,15 +1,16 @@
-"""Resets and the watchdog (DS70135 sec 20): POR, MCLR, the RESET instruction, WDT time-out.
+"""Resets and the watchdog (DS70135 sec 20): POR, BOR, MCLR, the RESET instruction, WDT time-out.
 
 Every reset puts every SFR and peripheral back to its reset state and restarts the firmware's main
 after `startup_delay_cycles` (0 by default: the power-up timer and oscillator start-up are fuse
 settings this model leaves out). RCON records the cause: POR sets POR and BOR (and clears the
-rest); the others set their bit (SWR, EXTR, WDTO) and keep the sticky bits firmware has not cleared.
+rest); the others set their bit (BOR, SWR, EXTR, WDTO) and keep the sticky bits firmware has not
+cleared (a brown-out leaves POR as it was: the dsPIC30F family reference's RCON table, sec 8).
 The WDT runs when the FWDTEN fuse (`wdt_enabled`) or RCON.SWDTEN is set; CLRWDT restarts it;
 its time-out is `wdt_period_s` (nominal 2 ms LPRC period x the FWPSA/FWPSB prescalers; the erased
 fuses give 512 x 16 -> 16.384 s).
 """
 RCON_BITS = {"POR": 1 << 0, "BOR": 1 << 1, "WDTO": 1 << 4, "SWDTEN": 1 << 5, "SWR": 1 << 6, "EXTR": 1 << 7}
-CAUSES = ("POR", "SWR", "WDT", "MCLR")
+CAUSES = ("POR", "BOR", "SWR", "WDT", "MCLR")
 
 
 class ResetController:
@@ -54,5 +55,6 @@ class ResetController:
             rcon = RCON_BITS["POR"] | RCON_BITS["BOR"]
         else:
             keep = rcon_before & ~RCON_BITS["SWDTEN"]   # SWDTEN is a control bit: reset clears it
-            rcon = keep | {"SWR": RCON_BITS["SWR"], "WDT": RCON_BITS["WDTO"], "MCLR": RCON_BITS["EXTR"]}[cause]
+            rcon = keep | {"BOR": RCON_BITS["BOR"], "SWR": RCON_BITS["SWR"], "WDT": RCON_BITS["WDTO"],
+                           "MCLR": RCON_BITS["EXTR"]}[cause]
         self.sfr.poke("RCON", rcon)

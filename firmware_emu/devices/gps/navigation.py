@@ -46,6 +46,7 @@ class Solution(NamedTuple):
     hmsl_m: float
     vel_ned_mps: tuple[float, float, float]
     num_sv: int
+    no_fix_type: int = 0          # NAV-SOL gpsFix without a fix: 0, or 1 (dead reckoning only)
 
 
 def _clamp_i4(v: float) -> int:
@@ -74,7 +75,8 @@ class Navigator:
         total = self.params.start_tow_ms + round(t_s * 1000.0)
         return total % WEEK_MS, self.params.gps_week + total // WEEK_MS
 
-    def solve(self, t_s: float, truth) -> Solution:
+    def solve(self, t_s: float, truth, offset_ned_m=None, velocity_offset_ned_mps=None) -> Solution:
+        """The solution at receiver time t_s; the offsets are a glitch's (gps/faults.py)."""
         p = self.params
         itow, week = self.gps_time(t_s)
         fix = t_s >= p.time_to_first_fix_s
@@ -82,11 +84,15 @@ class Navigator:
         vnoise = self._vel_rng.standard_normal(3) * p.velocity_noise_mps
         off = body_to_ned(p.antenna_body_m, truth.roll_rad, truth.pitch_rad, truth.yaw_rad)
         pos = [truth.position_ned_m[i] + off[i] + err[i] for i in range(3)]
+        if offset_ned_m is not None:
+            pos = [pos[i] + offset_ned_m[i] for i in range(3)]
         pr, qr, rr = truth.rates_body_rps
         ax, ay, az = p.antenna_body_m
         w_x_r = (qr * az - rr * ay, rr * ax - pr * az, pr * ay - qr * ax)
         dv = body_to_ned(w_x_r, truth.roll_rad, truth.pitch_rad, truth.yaw_rad)
         vel = tuple(truth.velocity_ned_mps[i] + dv[i] + float(vnoise[i]) for i in range(3))
+        if velocity_offset_ned_mps is not None:
+            vel = tuple(vel[i] + velocity_offset_ned_mps[i] for i in range(3))
         lat, lon, hmsl = self.frame.to_geodetic(*pos)
         if fix:
             num_sv = p.num_sv
@@ -123,7 +129,7 @@ class Navigator:
             if not s.fix:
                 return dict(iTOW=s.itow_ms, fTOW=0, week=s.week, gpsFix=0, flags=0, ecefX=0, ecefY=0,
                             ecefZ=0, pAcc=U4_MAX, ecefVX=0, ecefVY=0, ecefVZ=0, sAcc=U4_MAX,
-                            pDOP=9999, numSV=s.num_sv)
+                            pDOP=9999, numSV=s.num_sv) | {"gpsFix": s.no_fix_type}
             x, y, z = geodetic_to_ecef(s.lat_deg, s.lon_deg, s.hmsl_m + p.geoid_separation_m)
             vx, vy, vz = ned_to_ecef_velocity(s.vel_ned_mps, s.lat_deg, s.lon_deg)
             return dict(iTOW=s.itow_ms, fTOW=0, week=s.week, gpsFix=3, flags=0x0D,

@@ -28,6 +28,9 @@ answered with ACK-ACK or ACK-NAK, `response_delay_s` after it arrived:
 - other CFG messages: NAK; anything else: ignored (counted).
 Bytes whose baud differs from the receiver's by more than `baud_tolerance` are lost as framing
 errors (counted). The receiver is its own power domain: an MCU reset does not touch it.
+
+Fault target `gps`: `set_fault(GpsFault | None, t_s)` (gps/faults.py lists the modes); the
+epoch, the output and the restart read it at the cycle they happen.
 """
 from __future__ import annotations
 
@@ -37,7 +40,9 @@ from typing import Callable
 from protocol import ubx
 from protocol.ubx_messages import BY_NAME
 
+from firmware_emu.devices.gps.faults import GpsFault
 from firmware_emu.devices.gps.navigation import OUTPUT_ORDER, Navigator, Solution
+from firmware_emu.devices.noise import sequential_generator
 from firmware_emu.devices.gps.params import SUPPORTED_BAUDS, GpsParams
 from firmware_emu.devices.serial_tx import SerialTransmitter
 from firmware_emu.mcu.wire import Wire
@@ -58,18 +63,7 @@ class UbloxReceiver:
         self.params = p = params
         self.truth_at = truth_at
         self.nav = Navigator(p, seed)
-        self.meas_rate_ms = p.meas_rate_ms
-        self.time_ref = 1
-        # CFG-MSG rates per port (DDC, UART1, UART2, USB, SPI); only port_id's matter here
-        self.rates = {name: [0] * 5 for name in OUTPUT_ORDER}
-        for name, rate in zip(OUTPUT_ORDER, (p.posllh_rate, p.sol_rate, p.velned_rate, p.timegps_rate)):
-            self.rates[name][p.port_id] = rate
-        # CFG-PRT of every port: (mode, baud, inProtoMask, outProtoMask)
-        self.ports = {i: (MODE_8N1, p.baud, 0x0007, 0x0003) for i in range(5)}
-        self.baud = p.baud
-        self.in_ubx = True
-        self.out_ubx = True
-        self.parser = ubx.UbxParser()
+        self._power_on_config(p.baud)
         self.last_solution: Solution | None = None
         self.solutions = 0
         self.stats = {"epochs": 0, "messages_sent": 0, "tx_dropped_messages": 0, "acks": 0,
@@ -78,6 +72,97 @@ class UbloxReceiver:
         self._sched = None
         self._epoch_h = None
         self._rx_pending: deque = deque()
+        self.fault: GpsFault | None = None
+        self._fault_cycle = 0
+        self._fault_rng = sequential_generator(seed, "gps.faults")
+        self._no_fix_until_cycle = None      # after a restart: no fix before this cycle
+        self._generation = 0
+        self._restart_cycle = 0
+        self.fault_stats = {"bytes_lost": 0, "bytes_corrupted": 0, "restarts": 0}
+
+    def _power_on_config(self, baud: int) -> None:
+        """The configuration the receiver starts with (its flash): rates, ports, the parser."""
+        p = self.params
+        self.meas_rate_ms = p.meas_rate_ms
+        self.time_ref = 1
+        # CFG-MSG rates per port (DDC, UART1, UART2, USB, SPI); only port_id's matter here
+        self.rates = {name: [0] * 5 for name in OUTPUT_ORDER}
+        for name, rate in zip(OUTPUT_ORDER, (p.posllh_rate, p.sol_rate, p.velned_rate, p.timegps_rate)):
+            self.rates[name][p.port_id] = rate
+        # CFG-PRT of every port: (mode, baud, inProtoMask, outProtoMask)
+        self.ports = {i: (MODE_8N1, baud, 0x0007, 0x0003) for i in range(5)}
+        self.baud = baud
+        self.in_ubx = True
+        self.out_ubx = True
+        self.parser = ubx.UbxParser()
+
+    # -- faults (gps/faults.py) -----------------------------------------------------------------
+    fault_settings = GpsFault
+
+    def set_fault(self, fault: GpsFault | None, t_s: float) -> None:
+        """Fault target `gps` from now (None: back to normal); a "reset" restarts the receiver now."""
+        now = self._sched.now
+        if fault is not None and fault.mode == "reset":
+            self._restart(now, fault.baud or self.params.baud)
+            self.fault = None
+            return
+        self.fault = fault
+        self._fault_cycle = now
+
+    def _restart(self, now: int, baud: int) -> None:
+        p = self.params
+        self.fault_stats["restarts"] += 1
+        if self._epoch_h is not None:
+            self._epoch_h.cancel()
+            self._epoch_h = None
+        self._generation += 1            # the output of an epoch before the restart is void
+        self.fault_stats["bytes_lost"] += self.tx.drop_waiting()
+        self._power_on_config(baud)
+        if self.tx.baud != baud:
+            self.tx.set_baud(baud)
+        self._restart_cycle = now
+        self._no_fix_until_cycle = now + round(p.time_to_first_fix_s * self._fcy)
+        self._schedule_next_epoch(now + round(p.boot_time_s * self._fcy))
+
+    def _faulty_solution(self, now: int, t: float, truth) -> Solution:
+        f = self.fault
+        since_s = (now - self._fault_cycle) / self._fcy
+        if f is not None and f.mode == "jump":
+            sol = self.nav.solve(t, truth, f.jump_ned_m, f.velocity_jump_ned_mps)
+        elif f is not None and f.mode == "drift":
+            sol = self.nav.solve(t, truth, tuple(v * since_s for v in f.drift_ned_mps), f.drift_ned_mps)
+        else:
+            sol = self.nav.solve(t, truth)
+        if f is not None and f.mode == "no_fix":
+            lost = int(f.sv_loss_per_s * since_s)
+            sol = sol._replace(fix=False, no_fix_type=f.fix_type,
+                               num_sv=max(min(f.min_num_sv, sol.num_sv), sol.num_sv - lost))
+        if self._no_fix_until_cycle is not None and now < self._no_fix_until_cycle:
+            ttff = self.params.time_to_first_fix_s
+            t_boot = (now - self._restart_cycle) / self._fcy
+            sol = sol._replace(fix=False, num_sv=min(3, sol.num_sv, int(4 * t_boot / ttff)) if ttff > 0 else 0)
+        return sol
+
+    def _faulty_bytes(self, data: bytes) -> bytes:
+        f = self.fault
+        rng = self._fault_rng
+        if f.mode == "outage":
+            self.fault_stats["bytes_lost"] += len(data)
+            return b""
+        if f.mode == "drop":
+            keep = rng.random(len(data)) >= f.drop_probability
+            out = bytes(b for b, k in zip(data, keep) if k)
+            self.fault_stats["bytes_lost"] += len(data) - len(out)
+            return out
+        if f.mode == "corrupt":
+            flips = rng.random((len(data), 8)) < f.bit_error_rate
+            out = bytearray(data)
+            for i in flips.any(axis=1).nonzero()[0]:
+                mask = sum(1 << k for k in range(8) if flips[i, k])
+                out[i] ^= mask
+                self.fault_stats["bytes_corrupted"] += 1
+            return bytes(out)
+        return data
 
     # -- wiring ---------------------------------------------------------------------------------
     def attach(self, mcu) -> "UbloxReceiver":
@@ -123,7 +208,10 @@ class UbloxReceiver:
         self._epoch_h = None
         now = self._sched.now
         t = self._t(now)
-        sol = self.nav.solve(t, self.truth_at(now / self._fcy))
+        if self.fault is None and self._no_fix_until_cycle is None:
+            sol = self.nav.solve(t, self.truth_at(now / self._fcy))
+        else:
+            sol = self._faulty_solution(now, t, self.truth_at(now / self._fcy))
         self.last_solution = sol
         k = self.solutions
         self.solutions += 1
@@ -134,13 +222,18 @@ class UbloxReceiver:
             # queued when the output starts, not at the epoch: bytes are announced on the wire
             # only a message ahead (a UART that is being reset or enabled loses no more)
             self._sched.at(now + round(self.params.output_offset_s * self._fcy),
-                           lambda: self._send_at(b"".join(self.nav.encode(n, sol) for n in names),
-                                                 self._sched.now, count=len(names)))
+                           lambda g=self._generation: g == self._generation and self._send_at(
+                               b"".join(self.nav.encode(n, sol) for n in names),
+                               self._sched.now, count=len(names)))
         self._schedule_next_epoch(now + 1)
 
     def _send_at(self, data: bytes, cycle: int, count: int = 1) -> None:
         if not self.out_ubx:
             return
+        if self.fault is not None:
+            data = self._faulty_bytes(data)
+            if not data:
+                return
         if self.tx.backlog() + len(data) > self.params.tx_buffer_bytes:
             self.stats["tx_dropped_messages"] += count
             return

@@ -18,12 +18,24 @@ Slaves attach by 7-bit address and see the bus as calls at the cycle the bus rea
   i2c_stop(cycle)
   i2c_stretch_cycles(cycle) -> int     (optional; extra SCL-low time before the next byte)
 An address nobody answers is NACKed (ACKSTAT = 1).
+
+A line held low by a slave (`hold_low("SDA" | "SCL", held)`, the compass's fault target):
+- SCL low: the master's baud generator waits for SCL to go high before it counts (clock
+  synchronisation, FRM sec 21), so an event started while SCL is held never ends: no MI2CIF,
+  its control bit stays set; when SCL is released the event runs its whole length from then.
+  Only I2CCON.I2CEN = 0 (a module reset) frees the master meanwhile.
+- SDA low: the master cannot drive a 1 (START, a data byte's 1 bits, STOP, a NACK): every event
+  but a receive ends after one half SCL period in a bus collision (FRM sec 21, "bus collision"):
+  I2CSTAT.BCL set, the event's control bit or TBF cleared, ACKSTAT = 1 (no acknowledge came),
+  the module idle, MI2CIF set. Software clears BCL.
+`event_end_cycle()` is the cycle the event in progress ends at (None: none, or never), which a
+bounded busy-wait on MI2CIF needs (firmware/compass.py).
 """
 from ..waits import Notified, notify_all
 
 CON_SEN, CON_RSEN, CON_PEN, CON_RCEN, CON_ACKEN, CON_ACKDT, CON_I2CEN = 1, 2, 4, 8, 16, 32, 1 << 15
-ST_TBF, ST_RBF, ST_RW, ST_S, ST_P, ST_I2COV, ST_IWCOL, ST_TRSTAT, ST_ACKSTAT = (
-    1, 2, 4, 8, 16, 64, 128, 1 << 14, 1 << 15)
+ST_TBF, ST_RBF, ST_RW, ST_S, ST_P, ST_I2COV, ST_IWCOL, ST_BCL, ST_TRSTAT, ST_ACKSTAT = (
+    1, 2, 4, 8, 16, 64, 128, 1 << 10, 1 << 14, 1 << 15)
 
 
 class I2CSlave:
@@ -63,6 +75,9 @@ class I2C:
         self._handle = None
         self._ack_slot = None
         self.transactions = 0
+        self.held_low = set()        # bus lines a slave holds low ("SDA", "SCL")
+        self._stalled = None         # (halves, stretch) of an event waiting for SCL
+        self.bus_collisions = 0
         sfr.own("I2CCON", write=self._write_con)
         sfr.own("I2CTRN", write=self._write_trn)
         sfr.own("I2CRCV", read=self._read_rcv)
@@ -76,10 +91,28 @@ class I2C:
             raise ValueError(f"I2C.attach: address 0x{address7:02X} already has a slave")
         self.slaves[address7] = slave
 
+    def hold_low(self, line, held):
+        """A slave holds `line` ("SDA" or "SCL") low (held) or lets it go."""
+        if line not in ("SDA", "SCL"):
+            raise ValueError(f"I2C.hold_low: line must be SDA or SCL, got {line!r}")
+        if held:
+            self.held_low.add(line)
+            return
+        self.held_low.discard(line)
+        if line == "SCL" and self._stalled is not None and self._op is not None:
+            halves, stretch = self._stalled
+            self._stalled = None
+            self._begin(self._op, halves, stretch)
+
+    def event_end_cycle(self):
+        """The cycle the master event in progress ends at; None if none is, or it never ends."""
+        return self._handle.cycle if self._handle is not None else None
+
     def reset(self):
         if self._handle is not None:
             self._handle.cancel()
         self._handle = None
+        self._stalled = None
         self._fill_ack_slot(1)       # a byte cut short: nobody pulled SDA low
         self._op = None
         self._expect_address = False
@@ -104,6 +137,14 @@ class I2C:
         h = self.half_period_cycles()
         now = self.sched.now
         self._op = op
+        if self.held_low:
+            if "SCL" in self.held_low:
+                self._handle = None
+                self._stalled = (halves, stretch)
+                return None
+            if op != "RCEN":
+                self._handle = self.sched.at(now + max(1, round(h)), self._collide)
+                return None
         dur = stretch + round(halves * h)
         self._handle = self.sched.at(now + dur, self._end)
         if self.trace is not None:
@@ -168,6 +209,22 @@ class I2C:
         return self.sfr.values["I2CRCV"]
 
     # -- completion ---------------------------------------------------------------------------
+    def _collide(self):
+        """A bus collision (SDA held low): the event is abandoned, the module idle."""
+        self._handle = None
+        self._op = None
+        self.bus_collisions += 1
+        con = self.sfr.values["I2CCON"]
+        self.sfr.poke("I2CCON", con & ~(CON_SEN | CON_RSEN | CON_PEN | CON_ACKEN))
+        self._status(ST_BCL | ST_ACKSTAT, ST_TBF | ST_TRSTAT)
+        self._target = None
+        self._expect_address = False
+        if self.trace is not None:
+            self.trace.periph("I2C", "BCL", 0)
+        self.ic.raise_flag(self.src)
+        if self._waiters:
+            notify_all(self._waiters)
+
     def _end(self):
         self._handle = None
         op = self._op

@@ -127,3 +127,53 @@ def test_illegal_brg_is_a_clear_error():
     m.sfr.I2CCON = 0x8000
     with pytest.raises(ValueError, match="I2CBRG"):
         m.sfr.I2CCON.SEN = 1
+
+
+# -- a line held low by a slave (the compass's fault target sda_low / scl_low) ------------------
+
+def test_scl_held_low_stalls_the_event_until_it_is_released_then_it_runs_its_whole_length():
+    m = MCU()
+    m.sfr.I2CBRG = BRG_100K
+    m.sfr.I2CCON = 0x8000
+    m.i2c.hold_low("SCL", True)
+    m.sfr.I2CCON.SEN = 1
+    m.run_for(0.005)
+    assert m.sfr.I2CCON.SEN == 1 and not m.irq["MI2C"].flag        # never ends while held
+    assert m.i2c.event_end_cycle() is None
+    released = m.now
+    m.i2c.hold_low("SCL", False)
+    assert m.i2c.event_end_cycle() == released + round(2 * H)        # SEN: 2 half periods from now
+    m.run_for(0.001)
+    assert m.sfr.I2CCON.SEN == 0 and m.irq["MI2C"].flag
+
+
+def test_i2cen_off_frees_a_master_stalled_by_scl():
+    m = MCU()
+    m.sfr.I2CBRG = BRG_100K
+    m.sfr.I2CCON = 0x8000
+    m.i2c.hold_low("SCL", True)
+    m.sfr.I2CCON.SEN = 1
+    m.sfr.I2CCON = 0
+    m.sfr.I2CCON = 0x8000
+    m.i2c.hold_low("SCL", False)
+    m.run_for(0.001)
+    assert not m.irq["MI2C"].flag and m.sfr.I2CCON.SEN == 0          # the stalled START is gone
+
+
+@pytest.mark.parametrize("op", ["SEN", "PEN", "TRN"])
+def test_sda_held_low_ends_each_event_in_a_bus_collision_after_half_a_period(op):
+    m = MCU()
+    m.sfr.I2CBRG = BRG_100K
+    m.sfr.I2CCON = 0x8000
+    m.i2c.hold_low("SDA", True)
+    t0 = m.now
+    if op == "TRN":
+        m.sfr.I2CTRN = 0x42
+    else:
+        m.sfr.set_field("I2CCON", op, 1)
+    assert m.i2c.event_end_cycle() == t0 + round(H)
+    m.run_for(0.001)
+    assert m.irq["MI2C"].flag and m.sfr.I2CSTAT.BCL == 1 and m.sfr.I2CSTAT.ACKSTAT == 1
+    assert m.sfr.read("I2CCON") & 0x1F == 0 and m.i2c.bus_collisions == 1
+    m.sfr.I2CSTAT.BCL = 0                                            # software clears BCL
+    assert m.sfr.I2CSTAT.BCL == 0
