@@ -21,15 +21,16 @@ __all__ = [
     "COMPASS_INVALID", "encode", "decode", "LinkParser",
 ]
 
-#: IMU ``status`` bits (bit 0 first); bits 6 and 7 are reserved: sent as 0, ignored on receipt.
+#: IMU ``status`` bits (bit 0 first); bit 7 is reserved: sent as 0, ignored on receipt.
 STATUS = ("gps_fix", "compass_ok", "motor_timeout", "just_reset", "uart_overrun", "tick_overrun",
-          "", "")
+          "anemo_stall", "")
 STATUS_GPS_FIX = 1 << 0
 STATUS_COMPASS_OK = 1 << 1
 STATUS_MOTOR_TIMEOUT = 1 << 2
 STATUS_JUST_RESET = 1 << 3
 STATUS_UART_OVERRUN = 1 << 4
 STATUS_TICK_OVERRUN = 1 << 5
+STATUS_ANEMO_STALL = 1 << 6
 #: IMU ``reset_cause``: the cause of the latest reset, from the dsPIC's RCON bits (DS70135 sec 19).
 RESET_CAUSES = ("unknown", "power_on", "brown_out", "mclr", "watchdog", "software", "trap",
                 "illegal_opcode")

@@ -306,6 +306,17 @@ class Bench:
             links["radio-up"]["firmware"] = {"good": imu["cmd_good"], "bad": imu["cmd_bad"]}
             links["gps"]["firmware"] = {"good": imu["gps_good"], "bad": imu["gps_bad"],
                                         "uart_overruns": imu["uart_overruns"]}
+            fw = getattr(self.board, "firmware", None)
+            if fw is not None and fw.boot_count > 1:
+                # the PIC reset: its counters restarted; the bench's tally goes on
+                total = fw.counters_since_power_on()
+                links["radio-up"]["firmware"] = {
+                    "good": total["cmd_good"], "bad": total["cmd_bad"], "resets": fw.boot_count - 1,
+                    "since_reset": links["radio-up"]["firmware"]}
+                links["gps"]["firmware"] = {
+                    "good": total["gps_good"], "bad": total["gps_bad"],
+                    "uart_overruns": total["uart1_overruns"] + total["uart2_overruns"],
+                    "resets": fw.boot_count - 1, "since_reset": links["gps"]["firmware"]}
         out = {
             "scenario": {"name": self.scenario.name, "description": self.scenario.description,
                          "seed": self.scenario.seed, "duration_s": self.scenario.duration_s,

@@ -22,10 +22,27 @@ firmware relies on, one transaction per tick (each longer than the part's comman
 'W' (wake, in case it sleeps; 100 us), 'G' 0x74 op mode (as at start-up; 70 us), 'G' 0x4E 0x00
 (output mode = heading; 70 us), 'O' (update bridge offsets, a set/reset pulse that clears the
 magnetisation a strong field such as the motors' may leave; 6 ms). Readings resume at the
-next 200 ms slot; until then the heading reads 0xFFFF. A NACK anywhere aborts the transaction
-with a STOP, marks the compass not OK and the heading invalid (0xFFFF).
+next 200 ms slot; until then the heading reads 0xFFFF.
+
+A compass that does not answer (issue 11; the thesis's blocking calls would hang or read
+garbage: the rig adds this):
+- A NACK anywhere aborts the transaction with a STOP. A bus collision (I2CSTAT.BCL: a line
+  held low) ends each master event at once with ACKSTAT = 1, so it fails the same way; the
+  driver then clears BCL.
+- A transaction still running at the next T1 tick (any of them takes 0.3 ms of a 20 ms tick:
+  SCL held low, the master waiting for ever) is abandoned: I2CEN = 0 then 1 resets the module.
+  At start-up (interrupts off, polling) each master event is waited for at most
+  `I2C_POLL_LIMIT_CYCLES` (1.4 ms, four times the longest event), then abandoned the same way.
+  Nothing waits on the compass without a bound.
+- A failed transaction is retried at the next tick; after `COMPASS_FAILS_TO_FLAG` (3) failed
+  transactions in a row, `compass_ok` = 0 and the heading reads 0xFFFF (until then it holds
+  the last good reading, at most 2 ticks older). Once flagged, only the 200 ms schedule tries
+  again, once per slot; the first success clears the flag. A compass that stops answering is
+  therefore flagged 40-60 ms after its first failed transaction (three attempts on three
+  ticks), or about 100 ms when each attempt hangs (an abandoned attempt costs one tick more).
 """
 from .. import board
+from ..mcu.waits import Until
 from . import costs as C
 from .isr import isr
 
@@ -40,6 +57,9 @@ RAM_OP_MODE = 0x74
 RAM_OUTPUT_MODE = 0x4E
 HEADING_INVALID = 0xFFFF
 HEADING_MAX = 3599
+COMPASS_FAILS_TO_FLAG = 3          # failed transactions in a row before compass_ok = 0
+I2C_POLL_LIMIT_CYCLES = 10_000     # start-up: the longest wait for one master event (1.4 ms)
+I2CSTAT_BCL = 1 << 10
 
 # Bus steps: (kind, argument). S start, W write byte, R receive byte, A ack (arg: ack?), P stop.
 START, WRITE, RECEIVE, ACK, STOP = "S", "W", "R", "A", "P"
@@ -61,6 +81,7 @@ class CompassDriver:
         self.hal = fw.hal
         self.sfr = fw.hal.sfr
         self.src = fw.hal.source("MI2C")
+        self.i2c = fw.mcu.i2c             # for the bounded busy-wait only (its event's end)
         self.period = fw.params.compass_period_ticks
         self.op_mode = fw.params.compass_op_mode
         self.reset_jobs = (command(CMD_WAKE), command(CMD_WRITE_RAM, RAM_OP_MODE, self.op_mode),
@@ -78,10 +99,13 @@ class CompassDriver:
         self.measurement_pending = False
         self.reset_queue = []
         self.reset_requested = False
+        self.fail_streak = 0       # failed transactions in a row
+        self.retry = None          # (name, job) to try again at the next tick
         # statistics (for tests and the bench; the C keeps the first three)
         self.readings = 0
         self.failures = 0
         self.busy_skips = 0
+        self.aborts = 0            # transactions abandoned (the bus never finished)
 
     # -- start-up (main, interrupts off) -------------------------------------------------------------
     def configure(self):
@@ -104,13 +128,36 @@ class CompassDriver:
                 continue
             self._issue(kind, arg)
             yield C.I2C_STEP
-            yield flag.flag_set                # while (!IFS0bits.MI2CIF);  the event is over
+            # for (n = LIMIT; !IFS0bits.MI2CIF && n; n--);  the event is over, or given up
+            deadline = self.hal.cpu.sched.now + I2C_POLL_LIMIT_CYCLES
+            end = self.i2c.event_end_cycle()
+            if end is None or end > deadline:
+                yield Until(deadline)
+                self._abandon()
+                yield C.COMPASS_ABANDON
+                ok = False
+                break
+            yield flag.flag_set
             self.hal.clear_flag(flag)          # IFS0bits.MI2CIF = 0
             if kind == WRITE and self.sfr.read("I2CSTAT") & ACKSTAT:
                 ok = False
         if not ok:
             self.failures += 1
+            self.fail_streak += 1
+            self._clear_collision()
         return ok
+
+    def _abandon(self):
+        """I2CEN = 0, then 1: the module's reset, the only way out of an event that never ends."""
+        self.aborts += 1
+        self.sfr.write("I2CCON", 0)
+        self.sfr.write("I2CCON", 0x8000)
+        self.hal.clear_flag(self.src)
+
+    def _clear_collision(self):
+        stat = self.sfr.read("I2CSTAT")
+        if stat & I2CSTAT_BCL:
+            self.sfr.write("I2CSTAT", stat & ~I2CSTAT_BCL)
 
     # -- requests -----------------------------------------------------------------------------------
     def request_reset(self):
@@ -126,8 +173,19 @@ class CompassDriver:
             self.measurement_pending = False
             self.heading_tenths = HEADING_INVALID
             self.ok = False
+        if self.job is not None and not self.src.flag:
+            # a transaction takes 0.3 ms: its bus event still running a tick after it began (and
+            # not merely waiting for this ISR: MI2CIF clear) never will end (SCL held low):
+            # abandon it, a failed attempt
+            self._abandon()
+            stuck_name, stuck_job = self.job_name, self.job
+            self.job = None
+            self._failed(stuck_name, stuck_job)
+            return C.T1_COMPASS_SCHEDULE + C.COMPASS_BUSY_TEST + C.COMPASS_ABANDON
         if self.reset_queue:
             name, job = "reset", self.reset_queue[0]
+        elif self.retry is not None:
+            name, job = self.retry
         else:
             phase = (tick - 1) % self.period
             if phase == 0:
@@ -135,16 +193,17 @@ class CompassDriver:
             elif phase == 1 and self.measurement_pending:
                 name, job = "read", READ_HEADING
             else:
-                return C.T1_COMPASS_SCHEDULE
+                return C.T1_COMPASS_SCHEDULE + C.COMPASS_BUSY_TEST
         if self.job is not None:
             self.busy_skips += 1               # the bus is still busy: this tick's work is lost
             if name == "A":
                 self.measurement_pending = False
-            return C.T1_COMPASS_SCHEDULE
+            return C.T1_COMPASS_SCHEDULE + C.COMPASS_BUSY_TEST
         if name == "reset":
             self.reset_queue.pop(0)
+        self.retry = None
         self._start(job, name)
-        return C.T1_COMPASS_SCHEDULE + C.CALL_RETURN
+        return C.T1_COMPASS_SCHEDULE + C.COMPASS_BUSY_TEST + C.CALL_RETURN
 
     # -- the state machine ---------------------------------------------------------------------------
     def _start(self, job, name):
@@ -191,15 +250,32 @@ class CompassDriver:
                 self._issue(*job[self.step])
         yield C.MI2C_STEP + C.SMALL_ISR_EPILOGUE
 
-    def _finish(self):
-        name = self.job_name
-        self.job = None
-        if self.failed:
-            self.failures += 1
+    def _failed(self, name, job):
+        """A transaction failed: retried at the next tick, flagged after COMPASS_FAILS_TO_FLAG."""
+        self.failures += 1
+        self.fail_streak += 1
+        self._clear_collision()
+        if name == "A":
+            self.measurement_pending = False
+        if self.fail_streak >= COMPASS_FAILS_TO_FLAG:
             self.ok = False
             self.heading_tenths = HEADING_INVALID
             self.measurement_pending = False
+            self.retry = None
+            self.reset_queue = []              # a reset that cannot get through is given up
+        elif name == "reset":
+            self.reset_queue.insert(0, job)    # the same step again
+        else:
+            self.retry = (name, job)
+
+    def _finish(self):
+        name = self.job_name
+        job = self.job
+        self.job = None
+        if self.failed:
+            self._failed(name, job)
             return
+        self.fail_streak = 0
         if name == "A":
             self.measurement_pending = True
         elif name == "read":

@@ -53,6 +53,11 @@ T1_AVERAGE_SHIFT = 4      # one channel: 32-bit sum >> 2 (LSR/RRC pair, twice) -
 T1_AVERAGE_DIVIDE = 22    # one channel when the scan count is not 4: 32/16 divide (18) + moves
 #: Status byte (six flag tests and BSETs) and the eleven 16-bit fields copied into the struct.
 T1_FILL_FIELDS = 40
+#: The fix's age (issue 11): (u16)(tick - sol_tick) > max age: SUB, CP, BRA GTU; taken only while
+#: fix_ok is set (its test is one of T1_FILL_FIELDS's six).
+T1_GPS_FIX_AGE = 3
+#: The anemometer-stall bit: test the reference flag and the just-reset count, BSET: 3.
+T1_ANEMO_STALL = 3
 T1_COUNTERS = 12          # parser error counters summed into cmd_bad / gps_bad
 #: Fletcher-8 over SIG0, SIG1 and the 32-byte payload, then CK_A, CK_B, STOP stores.
 T1_CHECKSUM = FLETCHER_PER_BYTE * 34 + LOOP_ITER + 6
@@ -132,6 +137,7 @@ MOTOR_APPLY = 2 * 28 + 4
 HEARTBEAT_STORE = 4
 COMPASS_RESET_REQUEST = 3
 UBX_FRAME_STORE = 16      # the few 32-bit fields of a NAV message copied out (2 cycles each)
+UBX_SOL_TICK = 1          # NAV-SOL: the tick it came at, for the fix's age (MOV)
 #: GPS packet: iTOW test of the three messages, the saturations of velN/E/D (~8 each), the fix
 #: type, 30 payload bytes stored (~1 each) and the Fletcher-8 over 32 bytes.
 GPS_PACKET_BUILD = 3 * 8 + 20 + 30 + FLETCHER_PER_BYTE * 32 + 6
@@ -145,3 +151,7 @@ PWM_TIMEOUT_STOP = 8      # both PDC = stop, both relays forward, flag the timeo
 #: One MI2C interrupt: switch on the step (jump table ~6), test ACKSTAT or read I2CRCV, start the
 #: next master event (one SFR write), step++.
 MI2C_STEP = 14
+#: T1's test whether the previous compass transaction is still running (CP0, BRA): issue 11.
+COMPASS_BUSY_TEST = 2
+#: Abandoning a hung I2C transaction: I2CCON = 0, I2CCON = 0x8000, MI2CIF = 0, the failure count.
+COMPASS_ABANDON = 8

@@ -38,6 +38,10 @@ from .telemetry import Telemetry
 from .uplink import Uplink
 
 
+#: The counters the summary tallies across resets (docs/faults.md "link counters across a reset").
+CARRIED_COUNTERS = ("cmd_good", "cmd_bad", "gps_good", "gps_bad", "uart1_overruns", "uart2_overruns")
+
+
 class GondolaFirmware:
     def __init__(self, mcu, params: FirmwareParams | None = None):
         if params is None:
@@ -58,6 +62,8 @@ class GondolaFirmware:
         self.rcon_at_boot = None
         self.reset_cause = "unknown"
         self.configured_cycle = None
+        # the bench's tally of the link counters over earlier boots (the RAM's restart at reset)
+        self.counters_before_reset = dict.fromkeys(CARRIED_COUNTERS, 0)
         self.ring = DownlinkRing(self)
         self.analog = AnalogInputs(self)
         self.anemometer = Anemometer(self)
@@ -95,6 +101,10 @@ class GondolaFirmware:
 
     def init_ram(self):
         """crt0's work: every global back to its initial value (called by main at each reset)."""
+        if self.boot_count:
+            now = self.counters()
+            for name in CARRIED_COUNTERS:
+                self.counters_before_reset[name] += now[name]
         self.configured_cycle = None
         self.ring.init_ram(self.params.tx_ring_bytes)
         for part in (self.analog, self.anemometer, self.motors, self.compass, self.uplink, self.gps,
@@ -109,6 +119,11 @@ class GondolaFirmware:
         self.telemetry.tick_overrun_latch = True
 
     # -- inspection --------------------------------------------------------------------------------
+    def counters_since_power_on(self) -> dict:
+        """The link counters over every boot (the bench's tally; the firmware's restart at reset)."""
+        now = self.counters()
+        return {name: self.counters_before_reset[name] + now[name] for name in CARRIED_COUNTERS}
+
     def counters(self) -> dict:
         """The firmware's counters since the latest reset (what the IMU packet reports, and more)."""
         up, gps, tel, ring = self.uplink, self.gps, self.telemetry, self.ring

@@ -1,6 +1,10 @@
 """U2RX: the GPS receiver's UBX stream, parsed byte by byte (thesis 4.1.8), and the GPS packet
 forwarded to the ground station once per receiver epoch.
 
+The fix ages out (issue 11, rig adds): NAV-SOL stores the T1 tick it came at, and T1 clears
+`fix_ok` when none has come for `gps_fix_max_age_ms` (1.5 s) (telemetry.py), so an outage or a
+line gone bad does not keep the last fix for ever as the thesis's firmware would.
+
 Each byte raises U2RXIF; the ISR runs every byte in the FIFO, one at a time, through the
 firmware's own UBX receiver (ubx_receiver.py: a C-like state machine with its running
 Fletcher-8 and a 64-byte buffer). Of each checked frame the firmware keeps:
@@ -55,6 +59,8 @@ class GpsForwarder:
         self.sol = None
         self.last_sent_itow = None
         self.fix_ok = False
+        self.sol_tick = 0               # the T1 tick of the latest NAV-SOL (the fix's age)
+        self.fixes_aged_out = 0
         self.epochs_sent = 0
         self.epochs_dropped = 0
         self.nav_frames_kept = 0        # instrumentation: NAV frames whose fields were stored
@@ -101,6 +107,8 @@ class GpsForwarder:
             sol = self.sol = _SOL(buf)
             fix_ok = bool(sol.flags & 1)
             self.fix_ok = fix_ok and sol.gpsFix in FIX_TYPES_WITH_POSITION
+            self.sol_tick = self.fw.telemetry.tick
+            yield C.UBX_SOL_TICK
         self.nav_frames_kept += 1
         yield C.UBX_FRAME_STORE
         p, v, s = self.posllh, self.velned, self.sol

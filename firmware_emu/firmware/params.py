@@ -42,6 +42,10 @@ class FirmwareParams:
     #: `slow_routine_cycles` more cycles at every run (after it has cleared its flag).
     slow_routine: str = ""
     slow_routine_cycles: int = 0
+    #: The fix ages out (status `gps_fix` = 0, the fix LED off) when no NAV-SOL has come for
+    #: this long (issue 11; the thesis keeps the last fix for ever). 1500 ms: six epochs at the
+    #: receiver's 4 Hz, or one late 1 Hz epoch; rounded up to whole 20 ms ticks.
+    gps_fix_max_age_ms: int = 1500
 
     def __post_init__(self):
         validate(self, "gondola")
@@ -84,7 +88,7 @@ def validate(p: FirmwareParams, section: str) -> None:
         if not ok:
             raise ScenarioError(f"{section}.{name}: {rule}, got {_describe(getattr(p, name))}")
     for name in ("motor_timeout_ms", "compass_period_ticks", "tx_ring_bytes", "compass_op_mode",
-                 "slow_routine_cycles"):
+                 "slow_routine_cycles", "gps_fix_max_age_ms"):
         v = getattr(p, name)
         need(name, isinstance(v, int) and not isinstance(v, bool), "expected an integer")
     need("motor_timeout_ms", 20 <= p.motor_timeout_ms <= 60_000, "must be 20..60000 ms")
@@ -96,4 +100,5 @@ def validate(p: FirmwareParams, section: str) -> None:
     need("downlink", p.downlink in DOWNLINK_MODES, f"expected one of {', '.join(DOWNLINK_MODES)}")
     need("slow_routine", isinstance(p.slow_routine, str) and (p.slow_routine == "" or p.slow_routine in ROUTINES),
          f"expected \"\" or one of {', '.join(ROUTINES)}")
+    need("gps_fix_max_age_ms", 40 <= p.gps_fix_max_age_ms <= 600_000, "must be 40..600000 ms")
     need("slow_routine_cycles", 0 <= p.slow_routine_cycles <= 10_000_000, "must be 0..10000000 cycles")

@@ -6,16 +6,20 @@ queued so that the compass never delays it, lets the compass driver start this t
 transaction (compass.py). Timer1: 1:64, PR1 = 2303 -> (2303 + 1) x 64 / 7.3728 MHz = 20 ms.
 
 IMU status bits (protocol.link.STATUS), as this firmware sets them:
-  gps_fix       the latest NAV-SOL has gpsfixOK and a 2D, 3D or GPS + dead-reckoning fix
+  gps_fix       the latest NAV-SOL has gpsfixOK and a 2D, 3D or GPS + dead-reckoning fix,
+                and came less than gps_fix_max_age_ms ago (else the fix ages out: fix_ok = 0)
   compass_ok    the latest compass transaction succeeded and gave a heading in 0..3599
   motor_timeout the command watchdog has stopped the motors (also from reset to the first MOTORS)
   just_reset    during the first 50 packets (1 s) after any reset
   uart_overrun  a UART1 or UART2 receive overrun since the previous IMU packet
   tick_overrun  since the previous IMU packet, a downlink packet was dropped (ring full) or
                 the tick's average did not have its 4 ADC scans
+  anemo_stall   after the first second, no anemometer pulse since the T3 time-out (no pulse
+                for more than 1 s: the period reads 0, wind 0 m/s)
 """
-from protocol.link import (IMU, RESET_CAUSES, STATUS_COMPASS_OK, STATUS_GPS_FIX, STATUS_JUST_RESET,
-                           STATUS_MOTOR_TIMEOUT, STATUS_TICK_OVERRUN, STATUS_UART_OVERRUN)
+from protocol.link import (IMU, RESET_CAUSES, STATUS_ANEMO_STALL, STATUS_COMPASS_OK, STATUS_GPS_FIX,
+                           STATUS_JUST_RESET, STATUS_MOTOR_TIMEOUT, STATUS_TICK_OVERRUN,
+                           STATUS_UART_OVERRUN)
 
 from .. import board
 from . import costs as C
@@ -37,6 +41,8 @@ _GYRO, _ACCEL_X, _ACCEL_Y, _VANE, _GYRO_TEMP = (board.ADC_CHANNELS.index(ch) for
 class Telemetry:
     def __init__(self, fw):
         self.fw = fw
+        # T1 ticks (20 ms) after which a fix with no NAV-SOL since ages out, rounded up
+        self.fix_max_age_ticks = -(-fw.params.gps_fix_max_age_ms // 20)
         self.init_ram()
 
     def init_ram(self):
@@ -57,8 +63,14 @@ class Telemetry:
         if scans != SCANS_PER_TICK:
             self.tick_overrun_latch = True
         status = 0
-        if fw.gps.fix_ok:
-            status |= STATUS_GPS_FIX
+        gps = fw.gps
+        if gps.fix_ok:
+            yield C.T1_GPS_FIX_AGE
+            if ((tick - gps.sol_tick) & 0xFFFF) > self.fix_max_age_ticks:
+                gps.fix_ok = False               # no NAV-SOL for too long: the fix ages out
+                gps.fixes_aged_out += 1
+            else:
+                status |= STATUS_GPS_FIX
         if fw.compass.ok:
             status |= STATUS_COMPASS_OK
         if fw.motors.timed_out:
@@ -69,9 +81,12 @@ class Telemetry:
             status |= STATUS_UART_OVERRUN
         if self.tick_overrun_latch:
             status |= STATUS_TICK_OVERRUN
+        if not fw.anemometer.have_reference and tick > JUST_RESET_PACKETS:
+            status |= STATUS_ANEMO_STALL         # no pulse since the T3 time-out (anemometer.py)
+        yield C.T1_ANEMO_STALL
         self.uart_overrun_latch = False
         self.tick_overrun_latch = False
-        uplink, gps, motors = fw.uplink, fw.gps, fw.motors
+        uplink, motors = fw.uplink, fw.motors
         overruns = uplink.overruns + gps.overruns
         payload = _PACK(
             seq=self.seq, status=status, tick=tick & 0xFFFF,

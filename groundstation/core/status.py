@@ -31,6 +31,8 @@ STATUS_BITS: tuple[StatusBit, ...] = (
               "a UART receive overrun on the gondola since its previous packet", False),
     StatusBit("tick_overrun", 1, "tick_overrun",
               "a 20 ms tick on the gondola overran (or dropped a packet)", False),
+    StatusBit("anemo_stall", 1, "anemometer",
+              "no anemometer pulse for more than 1 s (wind read as 0 m/s)", True),
 )
 
 _BY_NAME = {b.name: b for b in STATUS_BITS}

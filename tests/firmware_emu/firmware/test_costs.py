@@ -87,9 +87,10 @@ def test_t1_t2_adc_t3_pwm_mi2c_u1tx_service_cycles(quiet_second):
     # T1: BIG frame + T1_TICK_BOOKKEEPING 6 + T1_ADC_SNAPSHOT 24 + 5 x T1_AVERAGE_SHIFT 4 +
     # T1_FILL_FIELDS 40 + T1_COUNTERS 12 + T1_CHECKSUM (34 x FLETCHER_PER_BYTE 4 + LOOP_ITER 3 + 6)
     # + RING_SPACE_CHECK 8 + 37 x RING_COPY_PER_BYTE 5 + RING_COMMIT 3 + T1_COMPASS_SCHEDULE 10
-    # = 479, + CALL_RETURN 5 on the 10 ticks of 50 that start a compass transaction
-    t1 = BIG + 6 + 24 + 5 * 4 + 40 + 12 + (34 * 4 + 3 + 6) + 8 + 37 * 5 + 3 + 10
-    assert t1 == 479
+    # + T1_ANEMO_STALL 3 + COMPASS_BUSY_TEST 2 (issue 11; T1_GPS_FIX_AGE 3 only while there is a
+    # fix: none here) = 484, + CALL_RETURN 5 on the 10 ticks of 50 that start a compass transaction
+    t1 = BIG + 6 + 24 + 5 * 4 + 40 + 12 + (34 * 4 + 3 + 6) + 8 + 37 * 5 + 3 + 10 + 3 + 2
+    assert t1 == 484
     assert spent(before, after, "T1") == (50, 50 * t1 + 10 * 5)
     # U1TX: BIG frame per entry, U1TX_PER_BYTE 10 per byte, and each entry ends either on a full
     # FIFO (SFR_READ_TEST 2) or on an empty ring (U1TX_EMPTY 4, once per packet)
@@ -111,7 +112,7 @@ def test_the_cpu_load_of_the_quiet_second_is_the_sum_of_the_pinned_costs(quiet_s
     busy = sum(spent(before, after, s)[1] for s in after[0])
     main = after[1].main_cycles - before[1].main_cycles
     elapsed = after[1].elapsed_cycles - before[1].elapsed_cycles
-    assert busy == (200 * 18 + 200 * 52 + 50 * 21 + 20 + 55 * 30 + 50 * 479 + 50 + 32600)
+    assert busy == (200 * 18 + 200 * 52 + 50 * 21 + 20 + 55 * 30 + 50 * 484 + 50 + 32600)
     assert elapsed == FCY
     assert (busy + main) / elapsed == pytest.approx(0.0110, abs=0.0002)   # 1.10 % (main ~0.11 %)
 
@@ -156,9 +157,9 @@ def test_u2rx_per_frame_and_per_epoch_pins_the_ubx_receiver_s_state_costs():
     assert _u2rx_for(ack) == (10, 10 * RX_ENTRY + frame(2)) == (10, 488)
     # an epoch: the three NAV frames (28, 36, 52 payload bytes), UBX_FRAME_STORE 16 each, and at
     # the last the GPS packet: GPS_PACKET_BUILD 208 + RING_SPACE_CHECK 8 + 33 x RING_COPY_PER_BYTE
-    # 5 + RING_COMMIT 3 + CRITICAL_SECTION 4
-    epoch = 140 * RX_ENTRY + frame(28) + frame(36) + frame(52) + 3 * 16 + 208 + 8 + 33 * 5 + 3 + 4
-    assert _u2rx_for(ubx_epoch(1000)) == (140, epoch) == (140, 7510)
+    # 5 + RING_COMMIT 3 + CRITICAL_SECTION 4, and UBX_SOL_TICK 1 (NAV-SOL's tick, issue 11)
+    epoch = 140 * RX_ENTRY + frame(28) + frame(36) + frame(52) + 3 * 16 + 208 + 8 + 33 * 5 + 3 + 4 + 1
+    assert _u2rx_for(ubx_epoch(1000)) == (140, epoch) == (140, 7511)
     # a length above the 64-byte buffer: rejected at LEN2, the 67 bytes after it hunted (SYNC1 15)
     over = ubx.encode_frame(0x01, 0x30, bytes(65))
     assert _u2rx_for(over) == (73, 73 * RX_ENTRY + UBX_HEADER + 67 * (15 + LOOP)) == (73, 3370)
@@ -189,11 +190,11 @@ def test_the_first_imu_packet_latency_pins_t1_s_path_to_the_ring_and_u1tx_s_firs
     rig = Rig().power_on()
     rig.run_for(0.03)
     start, _ = rig.imu()[0]
-    # from T1's match: T1 to the end (479: the first tick starts the compass's 'A', + 5), RETFIE,
+    # from T1's match: T1 to the end (484: the first tick starts the compass's 'A', + 5), RETFIE,
     # then U1TX (requested by the ring commit, pending meanwhile): entry 4, prologue + flag 10,
     # the first U1TXREG write at once; the start bit follows the write by the UART's own timing
     latency = start - (rig.fw.configured_cycle + T1_CYCLES)
-    assert latency == 498
+    assert latency == 503
 
 
 def _per_tick_t1(rig, ticks):
@@ -221,7 +222,7 @@ def test_t1_averages_with_a_divide_when_a_tick_had_other_than_4_scans():
     assert 4 in scans_seen and scans_seen - {0, 4}
     for cycles, scans, _, started in seen:
         average = 5 * (4 if scans == 4 else 22) if scans else 0
-        assert cycles == 479 - 5 * 4 + average + 5 * started, (cycles, scans, started)
+        assert cycles == 484 - 5 * 4 + average + 5 * started, (cycles, scans, started)
 
 
 def test_a_packet_that_does_not_fit_the_ring_costs_the_drop_instead_of_the_copy():
@@ -232,7 +233,7 @@ def test_a_packet_that_does_not_fit_the_ring_costs_the_drop_instead_of_the_copy(
     seen = [t for t in _per_tick_t1(rig, 30) if t[1] == 4]
     assert any(d for _, _, d, _ in seen) and not all(d for _, _, d, _ in seen)
     for cycles, _, dropped, started in seen:
-        assert cycles == (479 - 37 * 5 - 3 + 4 if dropped else 479) + 5 * started
+        assert cycles == (484 - 37 * 5 - 3 + 4 if dropped else 484) + 5 * started
 
 
 class _RecordingUbxReceiver(UbxReceiver):
@@ -266,7 +267,7 @@ def test_an_overrun_costs_the_oerr_handling():
 
 def test_the_busy_waiting_t1_leaves_the_isr_a_fixed_time_after_its_last_write(tmp_path):
     # downlink = "busy_wait": T1 waits on UTXBF before each byte, so its writes follow the UART;
-    # after the last write: BUSY_TX_PER_BYTE 6, the compass decision 10 (+ CALL_RETURN 5 when it
+    # after the last write: BUSY_TX_PER_BYTE 6, the compass decision 10 + 2 (+ CALL_RETURN 5 when it
     # starts a transaction), ISR_EPILOGUE 9, RETFIE 3
     from firmware_emu.mcu.trace.reader import trace_text
     rig = Rig(FirmwareParams(downlink="busy_wait"))
@@ -283,4 +284,4 @@ def test_the_busy_waiting_t1_leaves_the_isr_a_fixed_time_after_its_last_write(tm
         elif len(parts) >= 3 and parts[1] == "ISR_EXIT" and parts[2] == "irq.T1" and last_write:
             gaps.append(int(parts[0]) - last_write)
             last_write = None
-    assert len(gaps) >= 11 and set(gaps) == {6 + 10 + 9 + 3, 6 + 10 + 5 + 9 + 3}
+    assert len(gaps) >= 11 and set(gaps) == {6 + 12 + 9 + 3, 6 + 12 + 5 + 9 + 3}

@@ -115,9 +115,10 @@ def test_without_a_compass_the_heading_is_invalid_and_nothing_else_suffers():
     packets = rig.imu()
     assert len(packets) == 49                              # 1 s minus 0.2 ms of configuration
     assert all(f["compass_tenths_deg"] == 0xFFFF and not f["status"] & 0x02 for _, f in packets)
-    # every attempt NACKs at the address and is closed with a STOP: the start-up write plus an
-    # 'A' every 200 ms; no read is tried without a measurement
-    assert rig.fw.compass.failures == 1 + 5 and rig.fw.compass.readings == 0
+    # every attempt NACKs at the address and is closed with a STOP: the start-up write, the 'A'
+    # of tick 1 and its retry at tick 2 (COMPASS_FAILS_TO_FLAG = 3 failures in a row: flagged),
+    # then one 'A' per 200 ms slot (ticks 11, 21, 31, 41); no read is tried without a measurement
+    assert rig.fw.compass.failures == 1 + 2 + 4 and rig.fw.compass.readings == 0
     assert rig.fw.compass.job is None
 
 

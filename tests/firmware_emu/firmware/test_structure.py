@@ -131,8 +131,8 @@ def test_the_firmware_takes_only_data_from_protocol_never_a_parser_or_its_checks
     # issue 14: a framing or checksum mistake in protocol/ must not cancel out end to end
     import ast
     import pathlib
-    allowed = {"protocol.link": {"IMU", "GPS", "UPLINK", "RESET_CAUSES", "STATUS_COMPASS_OK",
-                                 "STATUS_GPS_FIX", "STATUS_JUST_RESET", "STATUS_MOTOR_TIMEOUT",
+    allowed = {"protocol.link": {"IMU", "GPS", "UPLINK", "RESET_CAUSES", "STATUS_ANEMO_STALL",
+                                 "STATUS_COMPASS_OK", "STATUS_GPS_FIX", "STATUS_JUST_RESET", "STATUS_MOTOR_TIMEOUT",
                                  "STATUS_TICK_OVERRUN", "STATUS_UART_OVERRUN"},
                "protocol.layout": {"WIRE_TYPES"}, "protocol.ubx_messages": {"BY_NAME"}}
     folder = pathlib.Path(GondolaFirmware.__module__.replace(".", "/")).parent
