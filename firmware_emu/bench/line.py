@@ -11,9 +11,13 @@ transmitter): the receiver keeps them pending until they complete.
 """
 from __future__ import annotations
 
+from operator import itemgetter
+
 from firmware_emu.mcu.wire import FRAME_BITS
 
 __all__ = ["LineReceiver", "LineSender"]
+
+_byte_of = itemgetter(1)      # a frame's byte: (start, byte, baud, end)
 
 
 class LineReceiver:
@@ -50,7 +54,7 @@ class LineReceiver:
         elif self._last_mismatch:
             self.baud_mismatches += len(frames)
         self.bytes += len(frames)
-        return bytes([f[1] for f in frames])
+        return bytes(map(_byte_of, frames))
 
     def next_end(self) -> float | None:
         """Cycle at which the next pending byte completes, or None."""

@@ -35,6 +35,7 @@ from __future__ import annotations
 import bisect
 import math
 from collections import deque
+from itertools import repeat
 from dataclasses import dataclass, replace
 
 from firmware_emu.devices.noise import sequential_generator
@@ -199,16 +200,17 @@ class RadioLink:
         faults of its start cycle."""
         lat = self.latency_cycles
         baud = frames[0][2]
-        if frames[-1][2] != baud or any(f[2] != baud for f in frames):
-            i = next(k for k, f in enumerate(frames) if f[2] != baud)   # the sender changed rate
+        starts, data, bauds, _ = zip(*frames)            # one pass, in C
+        if bauds.count(baud) != len(bauds):
+            i = next(k for k, b in enumerate(bauds) if b != baud)   # the sender changed rate
             self._relay(frames[:i])
             self._relay(frames[i:])
             return
         if self._transparent:
             # the common case, kept cheap: no faults at any time (so no random draws either)
             self._passed += len(frames)
-            self.dst.put_many([f[0] + lat for f in frames], bytes([f[1] for f in frames]), baud)
-            self._recent.extend([(f[0], _CLEAN) for f in frames[-64:]])
+            self.dst.put_many(list(map(lat.__add__, starts)), bytes(data), baud)
+            self._recent.extend(zip(starts[-64:], repeat(_CLEAN)))
             return
         starts = []
         out_bytes = bytearray()
