@@ -167,7 +167,8 @@ def _segment_reader(field: str, index):
 class TruthAt:
     """What devices are handed: `truth_at(t_s) -> Truth`, plus `truth_at.component(field,
     index=None) -> fn(t_s)` for a device that needs one field (index: one element of a vector
-    field; None: the whole field, a tuple for a vector)."""
+    field; None: the whole field, a tuple for a vector) and `truth_at.components(fields) ->
+    fn(t_s)` (a tuple of whole fields) for one that needs a few."""
 
     __slots__ = ("feed",)
 
@@ -179,6 +180,9 @@ class TruthAt:
 
     def component(self, field: str, index: int | None = None):
         return self.feed.component(field, index)
+
+    def components(self, fields: tuple[str, ...]):
+        return self.feed.components(fields)
 
 
 class TruthFeed:
@@ -253,6 +257,74 @@ class TruthFeed:
     def component(self, field: str, index: int | None = None):
         """fn(t_s): `truth_at(t_s).<field>` (`[index]` if given), the same value to the bit,
         without building a Truth; counted like truth_at (requests, future, stale)."""
+        of_sample, inside = self._field_access(field, index)
+        feed = self
+        segments = self._segments
+        locate = self._locate
+        interpolated = self.mode != "held"
+        flat = _flat_index(field, index)
+        if flat is not None and interpolated:
+            # one element (the gyro's rate, an accelerometer axis): inside the newest step
+            # _segment_reader's arithmetic inline
+            def read(t_s: float):
+                feed.requests += 1
+                repeated = t_s == feed._last_t
+                if repeated and feed._last_truth is not None:
+                    return of_sample(feed._last_truth)
+                feed._last_t = t_s
+                feed._last_truth = None
+                if segments:               # the newest step: the common case
+                    seg = segments[-1]
+                    f = (t_s - seg.t0) * seg.inv_dt
+                    if 0.0 < f < 1.0 and t_s <= seg.t1:
+                        return seg.a_flat[flat] + f * seg.d_flat[flat]
+                seg, f = locate(t_s, repeated)
+                return of_sample(seg) if f is None else seg.a_flat[flat] + f * seg.d_flat[flat]
+            return read
+
+        def read(t_s: float):
+            feed.requests += 1
+            repeated = t_s == feed._last_t
+            if repeated and feed._last_truth is not None:
+                return of_sample(feed._last_truth)
+            feed._last_t = t_s
+            feed._last_truth = None
+            if interpolated and segments:
+                seg = segments[-1]
+                f = (t_s - seg.t0) * seg.inv_dt
+                if 0.0 < f < 1.0 and t_s <= seg.t1:
+                    return inside(seg, f)
+            seg, f = locate(t_s, repeated)
+            return of_sample(seg) if f is None else inside(seg, f)
+        return read
+
+    def components(self, fields: tuple[str, ...]):
+        """fn(t_s): the tuple of `truth_at(t_s).<field>` for each of `fields` (whole fields:
+        tuples for vectors), each to the bit, one request (counted like truth_at): for a
+        device that needs a few fields at one instant (the camera's pose) without a Truth."""
+        access = [self._field_access(f, None) for f in fields]
+        samplers = [a[0] for a in access]
+        insides = [a[1] for a in access]
+        feed = self
+        locate = self._locate
+
+        def read(t_s: float):
+            feed.requests += 1
+            repeated = t_s == feed._last_t
+            if repeated and feed._last_truth is not None:
+                truth = feed._last_truth
+                return tuple([of_sample(truth) for of_sample in samplers])
+            feed._last_t = t_s
+            feed._last_truth = None
+            seg, f = locate(t_s, repeated)
+            if f is None:
+                return tuple([of_sample(seg) for of_sample in samplers])
+            return tuple([inside(seg, f) for inside in insides])
+        return read
+
+    def _field_access(self, field: str, index):
+        """(of_sample(truth), inside(segment, f)): the field (element) of a whole Truth, and
+        inside a segment at fraction f in (0, 1). ValueError for a field that is not read alone."""
         if field not in COMPONENT_FIELDS:
             raise ValueError(f"truth component: {field!r} is not one of {', '.join(COMPONENT_FIELDS)}")
         vector = field in VECTORS
@@ -264,41 +336,46 @@ class TruthFeed:
         else:
             def of_sample(truth):
                 return getattr(truth, field)[index]
-        inside = _segment_reader(field, index)
-        held = self.mode == "held"
-        samples = self._samples
-        segments = self._segments
+        return of_sample, _segment_reader(field, index)
 
-        def read(t_s: float):
-            self.requests += 1
-            repeated = t_s == self._last_t
-            if repeated and self._last_truth is not None:
-                return of_sample(self._last_truth)
-            self._last_t = t_s
-            self._last_truth = None
-            if not samples:
-                raise RuntimeError("truth_at: the plant has not been started")
-            if t_s > samples[-1].t_s:
-                if not repeated:
-                    self.future_requests += 1
-                return of_sample(samples[-1])
-            if t_s < samples[0].t_s:
-                if not repeated:
-                    self.stale_requests += 1
-                return of_sample(samples[0])
-            i = len(segments) - 1                 # the segment _truth_at would use
-            if i < 0:
-                return of_sample(samples[-1])
+    def _locate(self, t_s: float, repeated: bool):
+        """Where `truth_at(t_s)` finds its value, as _truth_at does, counting a future or stale
+        instant unless `repeated`: (a sample, None) or (a segment, the fraction f in (0, 1) of
+        t_s in it)."""
+        samples = self._samples
+        if not samples:
+            raise RuntimeError("truth_at: the plant has not been started")
+        if t_s > samples[-1].t_s:
+            if not repeated:
+                self.future_requests += 1
+            return samples[-1], None
+        if t_s < samples[0].t_s:
+            if not repeated:
+                self.stale_requests += 1
+            return samples[0], None
+        segments = self._segments
+        i = len(segments) - 1                 # the segment _truth_at would use
+        if i < 0:
+            return samples[-1], None
+        seg = segments[i]
+        while t_s < seg.t0:
+            i -= 1
             seg = segments[i]
-            while t_s < seg.t0:
-                i -= 1
-                seg = segments[i]
-            if held:
-                return of_sample(seg.b if t_s >= seg.t1 else seg.a)
-            f = (t_s - seg.t0) * seg.inv_dt        # _Segment.at's ends: the samples themselves
-            if f <= 0.0:
-                return of_sample(seg.a)
-            if f >= 1.0:
-                return of_sample(seg.b)
-            return inside(seg, f)
-        return read
+        if self.mode == "held":
+            return (seg.b if t_s >= seg.t1 else seg.a), None
+        f = (t_s - seg.t0) * seg.inv_dt        # _Segment.at's ends: the samples themselves
+        if f <= 0.0:
+            return seg.a, None
+        if f >= 1.0:
+            return seg.b, None
+        return seg, f
+
+
+def _flat_index(field: str, index):
+    """The position of a scalar field (or a vector's element) in _Segment.a_flat, or None for
+    the angles and whole vectors."""
+    if field in SCALARS:
+        return _flat_offset(field)
+    if field in VECTORS and index is not None:
+        return _flat_offset(field) + index
+    return None

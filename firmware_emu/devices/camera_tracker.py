@@ -30,9 +30,10 @@ from typing import Callable
 from protocol import camera as camera_packets
 
 from firmware_emu.devices.frames import body_to_ned
-from firmware_emu.devices.noise import sequential_generator
+from firmware_emu.devices.noise import NormalDraws, sequential_generator
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.serial_tx import SerialTransmitter
+from firmware_emu.devices.truth_access import fields_reader
 
 __all__ = ["CameraParams", "CameraTracker"]
 
@@ -72,7 +73,9 @@ class CameraTracker:
             raise ValueError("CameraTracker: truth_at is required (a function t_s -> plant.Truth)")
         self.params = p = params
         self.truth_at = truth_at
-        self._rng = sequential_generator(seed, "camera.pixels")
+        # the LED's pose: one request for the four fields (the bench's feed builds no Truth)
+        self._pose_at = fields_reader(truth_at, ("position_ned_m", "roll_rad", "pitch_rad", "yaw_rad"))
+        self._pixel_noise = NormalDraws(sequential_generator(seed, "camera.pixels"))
         self.focal_px = (p.image_px / 2.0) / math.tan(math.radians(p.fov_deg) / 2.0)
         a = math.radians(p.x_heading_deg)
         self._ex = (math.cos(a), math.sin(a))
@@ -88,15 +91,17 @@ class CameraTracker:
     def project(self, t_s: float) -> tuple[float, float] | None:
         """The LED's ideal image position (u, v) in pixels at t_s, None if at or below the camera."""
         p = self.params
-        truth = self.truth_at(t_s)
-        off = body_to_ned(p.led_body_m, truth.roll_rad, truth.pitch_rad, truth.yaw_rad)
-        pos = truth.position_ned_m
-        rel = tuple(pos[i] + off[i] - p.position_ned_m[i] for i in range(3))
-        h = -rel[2]
+        pos, roll, pitch, yaw = self._pose_at(t_s)
+        off = body_to_ned(p.led_body_m, roll, pitch, yaw)
+        cam = p.position_ned_m
+        h = -(pos[2] + off[2] - cam[2])
         if h <= 0:
             return None
-        xc = rel[0] * self._ex[0] + rel[1] * self._ex[1]
-        yc = rel[0] * self._ey[0] + rel[1] * self._ey[1]
+        rx = pos[0] + off[0] - cam[0]
+        ry = pos[1] + off[1] - cam[1]
+        ex, ey = self._ex, self._ey
+        xc = rx * ex[0] + ry * ex[1]
+        yc = rx * ey[0] + ry * ey[1]
         centre = p.image_px / 2.0
         return centre + self.focal_px * xc / h, centre + self.focal_px * yc / h
 
@@ -131,9 +136,9 @@ class CameraTracker:
         if uv is not None:
             u, v = uv
             if p.pixel_noise_px:
-                du, dv = self._rng.standard_normal(2)
-                u += p.pixel_noise_px * float(du)
-                v += p.pixel_noise_px * float(dv)
+                du, dv = self._pixel_noise.pair()
+                u += p.pixel_noise_px * du
+                v += p.pixel_noise_px * dv
             x, y = round(u), round(v)
             if 0 <= x < n and 0 <= y < n:
                 valid = 1

@@ -9,6 +9,7 @@ Two kinds:
   depends only on (seed, stream, t) and never on what was asked before.
 - `sequential_generator`: a numpy Generator for a stream whose draws happen in a fixed order
   (GPS epochs, compass measurements, radio bytes): deterministic because the order is.
+  `NormalDraws(generator)` hands out its N(0, 1) draws a pair at a time, drawn in blocks.
 
 Stream ids are the first 8 bytes of SHA-256 of the stream's name: stable across runs, platforms
 and Python versions (Python's hash() is salted per process and is not used).
@@ -20,7 +21,7 @@ import math
 
 import numpy as np
 
-__all__ = ["stream_id", "GridNoise", "sequential_generator", "GaussMarkov"]
+__all__ = ["stream_id", "GridNoise", "sequential_generator", "GaussMarkov", "NormalDraws"]
 
 BLOCK = 4096        # cells per generated block
 _CACHE_BLOCKS = 4   # blocks kept per stream (evaluation is nearly monotonic in time)
@@ -132,3 +133,30 @@ class GaussMarkov:
             self._x = a * self._x + math.sqrt(1.0 - a * a) * self.sigma * float(self._rng.standard_normal())
             self._t = t_s
         return self._x
+
+
+class NormalDraws:
+    """N(0, 1) draws of a Generator a pair at a time (`pair()`), drawn `block` at once: the same
+    numbers in the same order as `generator.standard_normal(2)` call after call (numpy's
+    Generator fills an array one draw after another from its bit stream, keeping nothing between
+    calls, so a block of n is the next n draws; tests/firmware_emu/devices/test_noise.py checks
+    it), without a numpy call per pair. Only for a stream nothing else draws from."""
+
+    __slots__ = ("_rng", "_block", "_z", "_i")
+
+    def __init__(self, generator: np.random.Generator, block: int = 1024) -> None:
+        if block < 2 or block % 2:
+            raise ValueError(f"NormalDraws: block must be an even number >= 2, got {block!r}")
+        self._rng = generator
+        self._block = block
+        self._z: list[float] = []
+        self._i = 0
+
+    def pair(self) -> tuple[float, float]:
+        i = self._i
+        z = self._z
+        if i == len(z):
+            z = self._z = self._rng.standard_normal(self._block).tolist()
+            i = 0
+        self._i = i + 2
+        return z[i], z[i + 1]

@@ -193,3 +193,28 @@ def test_every_interpolated_field_lies_between_its_own_two_samples():
             tuple((x + y) / 2 for x, y in zip(getattr(a, name), getattr(b, name))), abs=1e-12), name
     for name in SCALARS:
         assert getattr(mid, name) == pytest.approx((getattr(a, name) + getattr(b, name)) / 2, abs=1e-12)
+
+
+@pytest.mark.parametrize("mode", ["interpolated", "held"])
+def test_a_fields_reader_gives_the_whole_truth_s_fields_to_the_bit_in_one_request(mode):
+    """truth_at.components (the camera's pose): each field == the whole Truth's, one request
+    per call, future and stale counted alike, also right after a whole Truth at that instant."""
+    import numpy as np
+
+    rng = np.random.default_rng(9)
+    fields = ("position_ned_m", "roll_rad", "pitch_rad", "yaw_rad", "tether_tension_n")
+    whole, parts = TruthFeed(mode), TruthFeed(mode)
+    read = parts.truth_at.components(fields)
+    for k in range(6):
+        t = _random_truth(rng, 0.02 * k)
+        whole.push(t)
+        parts.push(t)
+        for t_s in [0.02 * k - 0.02 * float(x) for x in rng.uniform(0.0, 2.5, 10)] + [0.02 * k + 0.01, -1.0]:
+            if rng.random() < 0.3:
+                assert parts.truth_at(t_s) == whole.truth_at(t_s)
+            truth = whole.truth_at(t_s)
+            got = read(t_s)
+            assert got == tuple(getattr(truth, f) for f in fields), t_s
+    assert (parts.requests, parts.future_requests, parts.stale_requests) == \
+           (whole.requests, whole.future_requests, whole.stale_requests)
+    assert parts.future_requests > 0 and parts.stale_requests > 0

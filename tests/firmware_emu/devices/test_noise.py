@@ -71,3 +71,25 @@ def test_gauss_markov_has_its_sigma_and_correlation_time():
     assert r == pytest.approx(math.exp(-1.0), abs=0.08)       # e^-1 at one time constant
     with pytest.raises(ValueError, match="before"):
         gm.at(1.0)
+
+
+@pytest.mark.parametrize("block", [2, 6, 1024])
+def test_normal_draws_in_blocks_are_the_generators_pairs_call_after_call(block):
+    """The camera's pixel noise is drawn in blocks; every pair must be the one
+    standard_normal(2) would have given at that call (==: the bench's bytes must not move),
+    across block boundaries."""
+    from firmware_emu.devices.noise import NormalDraws
+
+    draws = NormalDraws(sequential_generator(4, "camera.pixels"), block)
+    reference = sequential_generator(4, "camera.pixels")
+    for _ in range(700):
+        want = tuple(float(x) for x in reference.standard_normal(2))
+        got = draws.pair()
+        assert got == want and all(type(x) is float for x in got)
+
+
+def test_normal_draws_refuse_an_odd_block():
+    from firmware_emu.devices.noise import NormalDraws
+
+    with pytest.raises(ValueError, match="block"):
+        NormalDraws(sequential_generator(1, "x"), 7)
