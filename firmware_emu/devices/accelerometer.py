@@ -55,19 +55,18 @@ class Accelerometer:
         cell_s = 1.0 / (2.0 * p.bandwidth_hz)
         self._noise_x = GridNoise(seed, "accelerometer.x", p.noise_g, cell_s)
         self._noise_y = GridNoise(seed, "accelerometer.y", p.noise_g, cell_s)
-
-    def _volts(self, f_mps2: float, bias_g: float, noise_g: float) -> float:
-        p = self.params
-        v = p.zero_v + p.sensitivity_v_per_g * (f_mps2 / p.gravity_mps2 + bias_g + noise_g)
-        return min(max(v, p.output_min_v), p.output_max_v)
+        # the transfer function's constants, read once (the ADC asks 400 times a second)
+        self._k = (p.zero_v, p.sensitivity_v_per_g, p.gravity_mps2, p.output_min_v, p.output_max_v)
 
     def x_volts(self, t_s: float) -> float:
-        f = self._fx_at(t_s)
-        return self._volts(f, self.params.bias_x_g, self._noise_x.value(t_s))
+        zero, sens, g, lo, hi = self._k
+        v = zero + sens * (self._fx_at(t_s) / g + self.params.bias_x_g + self._noise_x.value(t_s))
+        return min(max(v, lo), hi)
 
     def y_volts(self, t_s: float) -> float:
-        f = self._fy_at(t_s)
-        return self._volts(f, self.params.bias_y_g, self._noise_y.value(t_s))
+        zero, sens, g, lo, hi = self._k
+        v = zero + sens * (self._fy_at(t_s) / g + self.params.bias_y_g + self._noise_y.value(t_s))
+        return min(max(v, lo), hi)
 
     def attach(self, mcu, x_channel: int = board.ADC_ACCEL_X,
                y_channel: int = board.ADC_ACCEL_Y) -> "Accelerometer":

@@ -23,6 +23,8 @@ from firmware_emu.devices.truth_access import component_reader
 
 __all__ = ["GyroParams", "Gyro"]
 
+_degrees = math.degrees
+
 
 @dataclass(frozen=True)
 class GyroParams(DeviceParams):
@@ -66,18 +68,19 @@ class Gyro:
         self._temp_noise = GridNoise(seed, "gyro.temperature", p.temperature_noise_v, cell_s)
         # everything but the true rate and the noise, in deg/s
         self._offset_dps = p.bias_dps + p.bias_tempco_dps_per_c * (p.temperature_c - 25.0)
+        # the transfer functions' constants, read once (the ADC asks 200 times a second each);
+        # the temperature output's noise-free part is a constant (the die temperature is)
+        self._k = (p.zero_v, p.sensitivity_v_per_dps, self._offset_dps, p.output_min_v, p.output_max_v)
+        self._temperature_v = (p.temperature_zero_v
+                               + p.temperature_sensitivity_v_per_c * (p.temperature_c - p.temperature_zero_c))
 
     def rate_volts(self, t_s: float) -> float:
-        p = self.params
-        r_dps = math.degrees(self._yaw_rate_at(t_s))
-        v = p.zero_v + p.sensitivity_v_per_dps * (r_dps + self._offset_dps + self._rate_noise.value(t_s))
-        return min(max(v, p.output_min_v), p.output_max_v)
+        zero, sens, offset, lo, hi = self._k
+        v = zero + sens * (_degrees(self._yaw_rate_at(t_s)) + offset + self._rate_noise.value(t_s))
+        return min(max(v, lo), hi)
 
     def temperature_volts(self, t_s: float) -> float:
-        p = self.params
-        return (p.temperature_zero_v
-                + p.temperature_sensitivity_v_per_c * (p.temperature_c - p.temperature_zero_c)
-                + self._temp_noise.value(t_s))
+        return self._temperature_v + self._temp_noise.value(t_s)
 
     def attach(self, mcu, rate_channel: int = board.ADC_GYRO_RATE,
                temperature_channel: int = board.ADC_GYRO_TEMP) -> "Gyro":

@@ -48,7 +48,8 @@ class GridNoise:
     `std` = 0 gives exact zeros without drawing anything.
     """
 
-    __slots__ = ("seed", "name", "std", "cell_s", "_inv_cell", "_blocks", "_order")
+    __slots__ = ("seed", "name", "std", "cell_s", "_inv_cell", "_blocks", "_order", "_scaled_blocks",
+                 "_lo", "_scaled")
 
     def __init__(self, seed: int, name: str, std: float, cell_s: float) -> None:
         if not (math.isfinite(std) and std >= 0):
@@ -63,6 +64,11 @@ class GridNoise:
         self._inv_cell = 1.0 / self.cell_s
         self._blocks: dict[int, list[float]] = {}
         self._order: list[int] = []
+        # value()'s blocks as std x N(0, 1) (the products it returns), and the one it used last,
+        # from cell _lo on: evaluation is nearly monotonic, so most calls index that and return
+        self._scaled_blocks: dict[int, list[float]] = {}
+        self._lo = -BLOCK
+        self._scaled: list[float] = []
 
     def _block(self, b: int) -> list[float]:
         rng = np.random.Generator(np.random.PCG64(_seed_sequence(self.seed, self.name, b)))
@@ -72,7 +78,9 @@ class GridNoise:
         self._blocks[b] = z
         self._order.append(b)
         if len(self._order) > _CACHE_BLOCKS:
-            del self._blocks[self._order.pop(0)]
+            old = self._order.pop(0)
+            del self._blocks[old]
+            self._scaled_blocks.pop(old, None)
         return z
 
     def unit(self, t_s: float) -> float:
@@ -87,16 +95,25 @@ class GridNoise:
         return z[i]
 
     def value(self, t_s: float) -> float:
+        """std x unit(t_s) (exactly 0.0 for std = 0)."""
+        k = int(t_s * self._inv_cell) - self._lo
+        if 0 <= k < BLOCK and t_s >= 0:        # the block used last: a hot path of every analog device
+            return self._scaled[k]
         std = self.std
         if std == 0.0:
             return 0.0
-        if t_s < 0:                            # unit(t_s), inline: a hot path of every analog device
+        if t_s < 0:
             raise ValueError(f"{self.name}: noise asked for negative time {t_s!r}")
         b, i = divmod(int(t_s * self._inv_cell), BLOCK)
-        z = self._blocks.get(b)
-        if z is None:
-            z = self._block(b)
-        return std * z[i]
+        zs = self._scaled_blocks.get(b)
+        if zs is None:
+            z = self._blocks.get(b)
+            if z is None:
+                z = self._block(b)
+            zs = self._scaled_blocks[b] = [std * x for x in z]
+        self._lo = b * BLOCK
+        self._scaled = zs
+        return zs[i]
 
 
 class GaussMarkov:

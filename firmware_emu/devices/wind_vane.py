@@ -78,7 +78,8 @@ class WindVane:
 
     def volts(self, t_s: float) -> float:
         p = self.params
-        v = p.full_scale_v * self.direction_deg(t_s) / 360.0 + self._noise.value(t_s)
+        a, b, _ = self._flow_at(t_s)              # direction_deg's body (200 calls a second)
+        v = p.full_scale_v * from_direction_deg(a, b, p.calm_from_deg) / 360.0 + self._noise.value(t_s)
         if p.hum_v:
             v += p.hum_v * math.sin(self._hum_w * t_s)
         return v
