@@ -18,7 +18,9 @@ Like real hobby ESCs:
   down with the same lag.
 - The ESC looks at its input once per `input_check_period_s` (20 ms, one frame); width changes
   take effect at the exact cycle the PWM module applies them, losses of signal are seen at the
-  next check (within one frame).
+  next check (within one frame). A check that can only find the pulse the last one found (no
+  width announced, no PWM configuration register changed, the ESC armed on a valid pulse) just
+  notes the time (`_check`): the same state as the full check, at a fraction of its cost.
 - Relay: 1 on `relay_pin` = reverse (firmware_emu/board.py); the contacts move
   `relay_operate_time_s` after the pin. Switching while the motor turns reverses the set point;
   the rotor runs down through zero and up the other way (motor.py); such reversals are counted.
@@ -97,6 +99,12 @@ class ESC:
         # rejected_pulses: times the input went from a valid pulse to an out-of-range one
         self.stats = {"arms": 0, "disarms": 0, "rejected_pulses": 0, "reversals_while_spinning": 0}
         self._mcu = None
+        # the input check's shortcut (see _check): announcements heard, those the last check had
+        # seen, the PWM's configuration registers then, and whether it left the ESC steady
+        self._heard = 0
+        self._heard_at_check = -1
+        self._config_at_check = None
+        self._steady = False
 
     # -- wiring ---------------------------------------------------------------------------------
     def attach(self, mcu, channel: int | None = None, relay_pin: str | None = None) -> "ESC":
@@ -106,6 +114,7 @@ class ESC:
         self.relay_pin = _RELAY_PINS[self.motor_number] if relay_pin is None else relay_pin
         self._t_s = mcu.sched.now / self._fcy
         self.direction = self._direction(mcu.gpio.level(self.relay_pin))
+        self._sfr_values = mcu.sfr.values
         mcu.pwm.on_change(self._on_pwm)
         mcu.gpio.watch(self.relay_pin, self._on_relay)
         self._check_cycles = max(1, round(self.params.input_check_period_s * self._fcy))
@@ -118,6 +127,7 @@ class ESC:
     def _on_pwm(self, channel, pulse_width_cycles, period_cycles, effective_cycle) -> None:
         if channel != self.channel:
             return
+        self._heard += 1
         t = effective_cycle / self._fcy
         # a newer announcement replaces what was announced for the same or a later boundary
         self._pending = [e for e in self._pending if not (e[1] == 0 and e[0] >= t)]
@@ -125,6 +135,7 @@ class ESC:
         self._queue(t, 0, pulse_width_cycles / self._fcy if present else None)
 
     def _on_relay(self, level, cycle) -> None:
+        self._heard += 1
         self._queue(cycle / self._fcy + self.params.relay_operate_time_s, 1, self._direction(level))
 
     def _queue(self, t_s: float, kind: int, value) -> None:
@@ -138,15 +149,36 @@ class ESC:
         ch = self.channel
         return bool((sfr["PWMCON1"] >> (3 + ch)) & 1) and bool((sfr["OVDCON"] >> (8 + 2 * ch - 1)) & 1)
 
+    def _pwm_config(self) -> tuple[int, int, int, int]:
+        """What the pulse at the pin depends on besides the announced widths and periods:
+        PTCON (on, prescale), PWMCON1 (PENxH, PMODx), OVDCON (override), DTCON1 (dead time)."""
+        v = self._sfr_values
+        return v["PTCON"], v["PWMCON1"], v["OVDCON"], v["DTCON1"]
+
     def _check(self) -> None:
         mcu = self._mcu
         now = mcu.sched.now
         t = now / self._fcy
-        self._advance(t)
-        pwm = mcu.pwm
-        width = pwm.pulse_width_cycles(self.channel) if pwm.on else 0
-        present = pwm.on and 0 < width < pwm.period_cycles and self._pin_drives()
-        self._input(t, width / self._fcy if present else None)
+        if (self._steady and not self._pending and self._heard == self._heard_at_check
+                and mcu.pwm.on and self._pwm_config() == self._config_at_check):
+            # The input is the pulse the last check saw: nothing announced since (widths,
+            # periods, PTEN on), no configuration register changed (PTEN off, prescale, pin,
+            # override, dead time), and that pulse was valid with the ESC armed. What the full
+            # check would do then is note the time of this valid pulse: _advance with nothing
+            # queued moves the input's time, _input's valid, armed, same-command path keeps
+            # the last valid time. (Each check stays an event: the PWM announces no loss.)
+            if t > self._t_s:
+                self._t_s = t
+            self._last_valid_s = self._t_s
+        else:
+            self._advance(t)
+            pwm = mcu.pwm
+            width = pwm.pulse_width_cycles(self.channel) if pwm.on else 0
+            present = pwm.on and 0 < width < pwm.period_cycles and self._pin_drives()
+            self._input(t, width / self._fcy if present else None)
+            self._heard_at_check = self._heard
+            self._config_at_check = self._pwm_config()
+            self._steady = self._valid and self.armed and not self._pending
         mcu.sched.at(now + self._check_cycles, self._check)
 
     # -- the ESC's logic in time ----------------------------------------------------------------

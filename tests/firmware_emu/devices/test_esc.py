@@ -28,12 +28,29 @@ def pulse_of(pdc_value):
 STOP, FULL, HALF = pdc(0.001), pdc(0.002), pdc(0.0015)
 
 
-def run(schedule, seconds, params=MotorParams(), pwm_on=True):
+def run(schedule, seconds, params=MotorParams(), pwm_on=True, esc=ESC, samples=None):
     """A test firmware: 50 Hz PWM (1:64, PTPER 2303), both ESCs at stop from start-up, then
-    `schedule` = [(t_s, action, value)], action "pdc1"/"pdc2"/"relay1"/"relay2"/"pten"/"reset"."""
+    `schedule` = [(t_s, action, value)], action "pdc1"/"pdc2"/"relay1"/"relay2"/"pten"/"reset",
+    or "sfr" with value (register, value). `samples`: a list to append both ESCs' (thrust,
+    armed, command, direction) to every 5 ms of the run, from an event that runs before the ESCs'
+    own at the same cycle (as the bench's lockstep may: it asks for thrust on the same grid)."""
     m = MCU()
-    e1 = ESC(params, 0, None, motor=1).attach(m)
-    e2 = ESC(params, 0, None, motor=2).attach(m)
+    if samples is not None:
+        period = 147456                            # the PWM's and the ESCs' 20 ms
+
+        def sampler(offset):
+            def sample():
+                t = m.sched.now / FCY
+                samples.append((offset, tuple((e.thrust_n(t), e.armed, e.command, e.direction)
+                                              for e in (e1, e2))))
+                m.sched.at(m.sched.now + period, sample)
+            return sample
+        # scheduled before the ESCs attach: on the period boundaries (offset 0) the sampler runs
+        # before their checks at the same cycle, every time
+        for k in range(4):
+            m.sched.at(k * period // 4, sampler(k))
+    e1 = esc(params, 0, None, motor=1).attach(m)
+    e2 = esc(params, 0, None, motor=2).attach(m)
     s = m.sfr
     started = []
 
@@ -61,6 +78,8 @@ def run(schedule, seconds, params=MotorParams(), pwm_on=True):
                 s.PTCON.PTEN = value
             elif action == "reset":
                 yield RESET
+            elif action == "sfr":
+                s.write(*value)
         while True:
             yield IDLE
     m.load(main)
@@ -206,3 +225,42 @@ def test_params_are_checked_naming_the_field():
         MotorParams.from_table({"reverse_efficiency": 1.5}, "motors")
     with pytest.raises(ScenarioError, match=r"motors\.dead_band: expected a number"):
         MotorParams.from_table({"dead_band": "5%"}, "motors")
+
+
+class _AlwaysFullCheck(ESC):
+    """The ESC without its input check's shortcut: every check reads the PWM."""
+
+    @property
+    def _steady(self):
+        return False
+
+    @_steady.setter
+    def _steady(self, value):
+        pass
+
+
+def test_the_input_check_s_shortcut_changes_nothing_whatever_the_pwm_does():
+    """_check skips reading the PWM when nothing announced or re-configured can have changed
+    the pulse; against an ESC that always reads it, thrust, arming and command are equal (==)
+    every 5 ms through width changes, relays, PTEN off and on, the override, a pin that stops
+    being a PWM output, dead time, a prescale change and a reset."""
+    schedule = [(0.6, "pdc1", HALF), (0.9, "pdc2", FULL), (2.0, "relay1", 1),
+                (3.0, "sfr", ("OVDCON", 0x3F00 & ~(1 << 9))),      # POVD1H = 0: PWM1H overridden
+                (3.2, "sfr", ("OVDCON", 0x3F00)),
+                (4.0, "sfr", ("DTCON1", 0x3F)),                    # 63 cycles of dead time
+                (4.5, "sfr", ("PWMCON1", 0x0077 & ~(1 << 5))),     # PEN2H = 0
+                (4.6, "sfr", ("PWMCON1", 0x0077)),
+                (5.0, "pten", 0), (5.1, "pten", 1), (5.2, "pdc1", STOP), (5.9, "pdc1", FULL),
+                (7.0, "sfr", ("PTCON", 0x8000 | (2 << 2))),         # 1:16 while on: 0.5 ms
+                (7.5, "sfr", ("PTCON", 0x8000 | (3 << 2))),         # (disarmed at 7.25)
+                (7.6, "pdc1", STOP), (8.3, "pdc1", HALF),           # armed again
+                (9.0, "pdc1", pdc(0.0025)), (9.6, "pdc1", HALF), (9.8, "pten", 0),
+                (10.5, "pten", 1), (11.5, "reset", None)]
+    fast, full = [], []
+    m1, a1, a2 = run(schedule, 13.0, samples=fast)
+    m2, b1, b2 = run(schedule, 13.0, esc=_AlwaysFullCheck, samples=full)
+    assert fast == full
+    assert (a1.stats, a2.stats) == (b1.stats, b2.stats)
+    # the schedule did reach the paths it names: disarms (a pulse too short at the new
+    # prescale, one out of range for 0.6 s), rejected pulses, re-arming
+    assert a1.stats["disarms"] >= 2 and a1.stats["rejected_pulses"] >= 2 and a1.stats["arms"] >= 3
