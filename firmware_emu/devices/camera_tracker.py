@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from protocol import camera as camera_packets
+from protocol.sigframe import frame as sig_frame
 
 from firmware_emu.devices.frames import body_to_ned
 from firmware_emu.devices.noise import NormalDraws, sequential_generator
@@ -123,7 +124,7 @@ class CameraTracker:
         now = self._sched.now
         t = now / self._fcy
         packet = self.measure(t)
-        self._tx.send(camera_packets.encode(packet), now + self._latency_cycles)
+        self._tx.send(encode_track(packet), now + self._latency_cycles)
         nxt = self._first_cycle + round(self.frame * self._period_cycles)
         self._sched.at(max(nxt, now + 1), self._exposure)
 
@@ -161,6 +162,17 @@ class CameraTracker:
         self.frame += 1
         self.last_packet = packet
         return packet
+
+
+_TRACK = camera_packets.TRACK
+
+
+def encode_track(packet: dict) -> bytes:
+    """The TRACK packet of `measure`'s fields: protocol.camera.encode's bytes without its range
+    checks, which `measure`'s fields pass by construction (pixels 0..image_px - 1 <= 999, the
+    velocities clipped to 16 bits, frame and time wrapped, valid 0/1; test_camera.py compares
+    the two on the extremes). The checks were a fifth of the tracker's per-frame work."""
+    return sig_frame(_TRACK.signature, _TRACK.layout.pack_unchecked(packet))
 
 
 def _i16(v: int) -> int:

@@ -112,3 +112,23 @@ def test_same_seed_same_packets():
         cam = CameraTracker(CameraParams(), seed, constant(position_ned_m=(1.0, 2.0, -9.0)))
         return [cam.measure(0.02 * k) for k in range(300)]
     assert run(4) == run(4) != run(5)
+
+
+def test_the_tracker_s_unchecked_encoding_is_protocol_s_checked_one_at_the_extremes():
+    """encode_track skips protocol.camera.encode's range checks because measure()'s fields pass
+    them by construction; on every extreme a frame can reach both must give the same bytes."""
+    from firmware_emu.devices.camera_tracker import encode_track
+
+    for time_ms in (0, 1, 0xFFFF_FFFF):
+        for frame in (0, 0xFFFF):
+            for x, y in ((0, 0), (999, 999), (500, 1)):
+                for vx, vy in ((-0x8000, 0x7FFF), (0, 0), (0x7FFF, -0x8000)):
+                    for valid in (0, 1):
+                        fields = {"time_ms": time_ms, "frame": frame, "x_px": x, "y_px": y,
+                                  "vx_px_s": vx, "vy_px_s": vy, "valid": valid}
+                        assert encode_track(fields) == camera_packets.encode(fields)
+    # and a tracker's own packets, noise on, decode as what measure() said
+    cam = CameraTracker(CameraParams(), 3, constant(position_ned_m=(1.0, -2.0, -12.0)))
+    for k in range(50):
+        p = cam.measure(0.02 * k)
+        assert camera_packets.decode(encode_track(p)).fields == p
