@@ -25,8 +25,8 @@ overlays a window (the last scheduled window containing a byte wins). Bytes are 
 the link in the order the sender announced them, each once, so the random draws are the same
 whenever it happens: when `dst` has a listener that must hear of a byte as soon as it is
 announced (a UART: the uplink), at once; otherwise (the downlink, read by the bench's line ends)
-when something reads `dst` (the wire's upstream: `flush`), or before a fault change, a
-retraction or a look at the counters. A fault change applies to the bytes announced after it;
+when something reads `dst` (the wire's upstream: `flush`, which relays everything announced so
+far), or before a fault change, a retraction or a look at the counters. A fault change applies to the bytes announced after it;
 the bench schedules `[faults]` at start-up. If the sender retracts frames (its transmitter
 disabled or reset), the link retracts them on `dst` and takes them out of its counters.
 """
@@ -136,9 +136,11 @@ class RadioLink:
         self.flush(None)
 
     def flush(self, cycle) -> None:
-        """Relay what `src` holds: every frame announced (None), or those that reach the far end
-        of `dst` by `cycle` (their stop bit on `src` ends by cycle - latency)."""
-        frames = self._in.take(None if cycle is None else cycle - self.latency_cycles)
+        """Relay every frame `src` has announced (whatever `cycle` a reader of `dst` asks up
+        to): each byte's fate is drawn in announcement order whenever that happens, and `dst`'s
+        readers take only what has completed, so relaying all of it costs no per-frame search for
+        the cycle and changes nothing downstream (a retraction is relayed, as when eager)."""
+        frames = self._in.take(None)
         if frames:
             self._relay(frames)
 
