@@ -197,8 +197,7 @@ class CPU:
         advanced to `cycle`) when nothing can happen before then, else schedules the wake-up."""
         sched = self.sched
         stack = self.stack
-        if stack and stack[-1] is ctx and cycle <= sched.limit and (
-                cycle < sched.horizon or sched.quiet_until(cycle)):
+        if cycle <= sched.runon and stack and stack[-1] is ctx:
             sched.now = cycle
             return True
         if stack and stack[-1] is ctx:
@@ -315,7 +314,7 @@ class CPU:
                 if v > 0:
                     if on_top:
                         end = sched.now + v
-                        if end <= sched.limit and (end < sched.horizon or sched.quiet_until(end)):
+                        if end <= sched.runon:
                             sched.now = end      # nothing can happen before: run on
                             continue
                         ctx.state = COST
@@ -365,7 +364,7 @@ class CPU:
             ctx.remaining = self.retfie_cycles
             return
         end = sched.now + self.retfie_cycles
-        if end <= sched.limit and (end < sched.horizon or sched.quiet_until(end)):
+        if end <= sched.runon:
             sched.now = end
             self._exit(ctx)
             return

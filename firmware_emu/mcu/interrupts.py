@@ -187,6 +187,9 @@ class InterruptController:
     def _add_request(self, src):
         """Insert `src` in the CPU's order (the list holds a handful at most)."""
         reqs = self.requests
+        if not reqs:
+            reqs.append(src)
+            return
         rank = src.rank
         i = len(reqs)
         while i and reqs[i - 1].rank > rank:

@@ -13,12 +13,12 @@ This module owns the entry format; everything else goes through its methods:
   (a UART receiving a burst of frames) keeps one entry in the heap at a time and still runs each at
   the place among same-cycle events it would have had if all n had been pushed now.
 - `horizon` is the earliest cycle any entry (cancelled or not) is due at: nothing can happen
-  before it. `quiet_until(cycle)` is exact (it drops cancelled entries first): True if no live
-  entry is due at or before `cycle` within the current run. The CPU uses them to let a routine run
-  on without scheduling its own resumption (cpu.py).
-- `limit`: how far the CPU may run on: the end of the current `run_until` while a CPU entry runs;
-  the entry's own cycle while a peripheral's entry runs (it may still have work to do at that cycle
-  after it woke a routine) and outside runs.
+  before it. `runon` is the last cycle the CPU may advance time to by itself, without leaving an
+  entry for its own resumption (cpu.py): before the horizon, and within the limit of the current
+  run: the end of `run_until` while the CPU's own entries run, the entry's own cycle while a
+  peripheral's entry runs (it may still have work to do at that cycle after it woke a routine)
+  and outside runs. A cancelled entry at the horizon only makes `runon` earlier than it need be
+  (the CPU then resumes through its slot at the same cycle, which changes nothing it observes).
 - The CPU's slot: the one pending resumption of the routine on top of the CPU's stack (the end of
   an entry latency, a cost, RETFIE, a busy-wait with a known end) is kept out of the heap:
   `set_cpu(cycle, fn)` takes an insertion number like `push` and `run_until` runs it in its place
@@ -54,7 +54,7 @@ class Event(list):
 
 
 class Scheduler:
-    __slots__ = ("now", "fcy_hz", "_heap", "_seq", "events_run", "limit", "horizon",
+    __slots__ = ("now", "fcy_hz", "_heap", "_seq", "events_run", "horizon", "runon",
                  "cpu_at", "_cpu_seq", "_cpu_fn")
 
     def __init__(self, fcy_hz: int = 7_372_800):
@@ -63,8 +63,8 @@ class Scheduler:
         self._heap = []
         self._seq = 0
         self.events_run = 0
-        self.limit = 0
         self.horizon = NEVER
+        self.runon = 0
         self.cpu_at = NEVER          # the CPU's slot: cycle (NEVER: empty), insertion number, fn
         self._cpu_seq = 0
         self._cpu_fn = None
@@ -79,6 +79,8 @@ class Scheduler:
         _heappush(self._heap, entry)
         if cycle < self.horizon:
             self.horizon = cycle
+            if cycle <= self.runon:
+                self.runon = cycle - 1
         return entry
 
     def reserve(self, n: int) -> int:
@@ -95,6 +97,8 @@ class Scheduler:
         _heappush(self._heap, entry)
         if cycle < self.horizon:
             self.horizon = cycle
+            if cycle <= self.runon:
+                self.runon = cycle - 1
         return entry
 
     @staticmethod
@@ -134,6 +138,8 @@ class Scheduler:
         _heappush(self._heap, ev)
         if cycle < self.horizon:
             self.horizon = cycle
+            if cycle <= self.runon:
+                self.runon = cycle - 1
         return ev
 
     def after(self, cycles: int, fn, priority: int = PRIO_PERIPHERAL) -> Event:
@@ -149,19 +155,6 @@ class Scheduler:
         h = min(h, self.cpu_at)
         return None if h == NEVER else h
 
-    def quiet_until(self, cycle: int) -> bool:
-        """True if nothing can happen before or at `cycle` within the current run: no live entry
-        due at or before it, and `cycle` within the run's limit."""
-        if cycle > self.limit:
-            return False
-        if cycle < self.horizon:
-            return True
-        heap = self._heap
-        while heap and heap[0][3] is None:
-            _heappop(heap)
-        self.horizon = h = heap[0][0] if heap else NEVER
-        return h > cycle
-
     def run_until(self, cycle: int) -> None:
         """Run every entry due at or before `cycle`; then time stands at `cycle`."""
         if cycle < self.now:
@@ -169,7 +162,6 @@ class Scheduler:
         heap = self._heap
         pop = _heappop
         n = 0
-        self.limit = cycle
         while True:
             h = self.horizon
             c = self.cpu_at
@@ -179,26 +171,27 @@ class Scheduler:
                 # the CPU's slot comes first: it runs where its entry would have
                 self.now = c
                 self.cpu_at = NEVER
-                self.limit = cycle
+                self.runon = cycle if cycle < h else h - 1
                 self._cpu_fn()
                 continue
             if h > cycle:
                 break
             ev = pop(heap)
-            self.horizon = heap[0][0] if heap else NEVER
+            self.horizon = h = heap[0][0] if heap else NEVER
             fn = ev[3]
             if fn is None:
                 continue
             self.now = t = ev[0]
             ev[3] = None
             n += 1
-            # Only the CPU's own entries may let time run on (quiet_until): a peripheral's entry
-            # may wake a routine and still have work to do at this cycle after it.
-            self.limit = cycle if ev[1] else t
+            # Only the CPU's own entries may let time run on: a peripheral's entry may wake a
+            # routine and still have work to do at this cycle after it.
+            t = cycle if ev[1] else t
+            self.runon = t if t < h else h - 1
             fn()
         self.events_run += n
         self.now = cycle
-        self.limit = cycle
+        self.runon = cycle if cycle < self.horizon else self.horizon - 1
 
     def run_for(self, seconds: float) -> None:
         self.run_until(self.now + round(seconds * self.fcy_hz))

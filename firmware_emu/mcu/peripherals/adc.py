@@ -130,7 +130,7 @@ class ADC:
             raise ADCConfigError(f"ADCON1.SSRC={ssrc:03b}: only 000, 010, 011 and 111 are modelled "
                                  f"(001 = INT0 trigger is not)")
         self.sfr.values["ADCON1"] = v & self._adcon1_write_mask
-        self._config_changed()
+        self._form = (v >> 8) & 3                   # what _config_changed takes from ADCON1
         adon = bool(v & 0x8000)
         if not adon:
             if self._handle is not None:
