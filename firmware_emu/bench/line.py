@@ -37,20 +37,19 @@ class LineReceiver:
 
     def take(self, cycle: int) -> bytes:
         """The bytes whose stop bit ended at or before `cycle`."""
-        frames = self._in.take(cycle)
-        if not frames:
+        runs = self._in.take(cycle)
+        if not runs:
             return b""
-        if frames[0][2] != self._last_baud or frames[-1][2] != self._last_baud:
-            for f in frames:
-                if f[2] != self._last_baud:    # a line keeps its baud: checked when it changes
-                    self._last_baud = f[2]
-                    self._last_mismatch = abs(f[2] - self.baud) > self.tolerance * self.baud
-                if self._last_mismatch:
-                    self.baud_mismatches += 1
-        elif self._last_mismatch:
-            self.baud_mismatches += len(frames)
-        self.bytes += len(frames)
-        return bytes([f[1] for f in frames])
+        out = []
+        for starts, data, baud in runs:
+            if baud != self._last_baud:        # a line keeps its baud: checked when it changes
+                self._last_baud = baud
+                self._last_mismatch = abs(baud - self.baud) > self.tolerance * self.baud
+            if self._last_mismatch:
+                self.baud_mismatches += len(data)
+            self.bytes += len(data)
+            out.append(data)
+        return out[0] if len(out) == 1 else b"".join(out)
 
     def next_end(self) -> float | None:
         """Cycle at which the next pending byte completes, or None."""

@@ -137,9 +137,8 @@ class RadioLink:
     def flush(self, cycle) -> None:
         """Relay what `src` holds: every frame announced (None), or those that reach the far end
         of `dst` by `cycle` (their stop bit on `src` ends by cycle - latency)."""
-        frames = self._in.take(None if cycle is None else cycle - self.latency_cycles)
-        if frames:
-            self._relay(frames)
+        for starts, data, baud in self._in.take(None if cycle is None else cycle - self.latency_cycles):
+            self._relay(starts, data, baud)
 
     @property
     def log(self) -> list:
@@ -194,31 +193,25 @@ class RadioLink:
         self._burst_gap = self._gap(f.burst_probability)
         self._bit_gap = self._gap(f.bit_error_rate)
 
-    def _relay(self, frames) -> None:
-        """Pass `frames` ((start, byte, baud, end) from `src`, in order) to `dst`, each with the
+    def _relay(self, starts, data, baud) -> None:
+        """Pass frames (`starts`, `data` from `src`, in order, at `baud`) to `dst`, each with the
         faults of its start cycle."""
         lat = self.latency_cycles
-        baud = frames[0][2]
-        if frames[-1][2] != baud or any(f[2] != baud for f in frames):
-            i = next(k for k, f in enumerate(frames) if f[2] != baud)   # the sender changed rate
-            self._relay(frames[:i])
-            self._relay(frames[i:])
-            return
         if self._transparent:
             # the common case, kept cheap: no faults at any time (so no random draws either)
-            self._passed += len(frames)
-            self.dst.put_many([f[0] + lat for f in frames], bytes([f[1] for f in frames]), baud)
-            self._recent.extend([(f[0], _CLEAN) for f in frames[-64:]])
+            self._passed += len(data)
+            self.dst.put_many([s + lat for s in starts], data, baud)
+            self._recent.extend([(s, _CLEAN) for s in starts[-64:]])
             return
-        starts = []
+        out_starts = []
         out_bytes = bytearray()
         one = self._one
-        for start, byte, _, _ in frames:
+        for start, byte in zip(starts, data):
             out = one(start, byte)
             if out is not None:
-                starts.append(start + lat)
+                out_starts.append(start + lat)
                 out_bytes.append(out)
-        self.dst.put_many(starts, bytes(out_bytes), baud)
+        self.dst.put_many(out_starts, bytes(out_bytes), baud)
 
     def _one(self, start: int, byte: int):
         """The fate of one byte: what `dst` gets (None: lost); counted and, if asked, logged."""
