@@ -4,7 +4,9 @@ Baud = Fcy / (16 (UxBRG + 1)); a frame is 10 bit times = 160 (UxBRG + 1) cycles.
 
 Transmit, lazily: a UxTXREG write fixes the byte's start cycle at once (now, or when the byte
 ahead of it leaves the shift register) and announces the frame on the TX wire; UTXBF and TRMT are
-computed from those start cycles on read. No event is spent per byte unless a TX interrupt flag
+computed from those start cycles on read. The UART is its TX wire's upstream: unless a listener
+must hear of each frame as it is written, the frames wait here and go onto the wire in one batch
+when a reader of the wire looks (`flush`), or before a retraction or a baud change. No event is spent per byte unless a TX interrupt flag
 has to be raised at a byte's hand-over to the shift register (UTXISEL = 0: each hand-over;
 UTXISEL = 1: the hand-over that empties the buffer). While U?TXIF is already 1 and the source is
 disabled, no further flag events are scheduled (so missed counts of a polled TX flag stay 0).
@@ -84,6 +86,9 @@ class UART:
         self.tx_src = ic[f"U{n}TX"]
         self.tx_src.owner_hook = self._tx_flag_hook
         self.tx_wire = None
+        self._tx_eager = False       # put each frame on the TX wire as it is written
+        self._tx_out_starts = []     # frames written, not yet on the TX wire (lazy)
+        self._tx_out_bytes = bytearray()
         self.rx_wire = None
         self._r = {k: f"U{n}{k}" for k in ("MODE", "STA", "TXREG", "RXREG", "BRG")}
         self._sta = self._r["STA"]
@@ -120,10 +125,27 @@ class UART:
     def connect(self, tx=None, rx=None):
         """Attach wires: `tx` carries this UART's output, `rx` its input."""
         if tx is not None:
+            if self.tx_wire is not None:
+                self.flush(None)
             self.tx_wire = tx
+            self._tx_eager = False
+            tx.set_upstream(self)
         if rx is not None:
             self.rx_wire = rx
             rx.connect_batch(self._on_frames, self._on_frame, self._on_retract)
+
+    def flush(self, cycle=None):
+        """Put the frames written so far onto the TX wire (the wire's upstream protocol)."""
+        if self._tx_out_bytes:
+            starts, data = self._tx_out_starts, bytes(self._tx_out_bytes)
+            self._tx_out_starts = []
+            self._tx_out_bytes = bytearray()
+            self.tx_wire.put_many(starts, data, self._tx_baud)
+
+    def far_end_listens(self):
+        """The TX wire has a listener: every frame goes onto it as it is written."""
+        self.flush(None)
+        self._tx_eager = True
 
     def reset(self):
         # _tx_end is kept: a byte already in the shift register finishes on the line (as for
@@ -157,7 +179,9 @@ class UART:
 
     def _brg_changed(self):
         # per-byte constants of UxBRG's current value; the hot paths compare the register with
-        # _brg_value and call this when it differs
+        # _brg_value and call this when it differs (frames written at the old rate go out first)
+        if self._tx_out_bytes:
+            self.flush(None)
         self._brg_value = self._values[self._brg]
         bit = self.bit_cycles
         self._bit = bit
@@ -218,6 +242,7 @@ class UART:
             q.clear()
             self._tx_end = first
             if self.tx_wire is not None:
+                self.flush(None)             # announced: the wire's readers may have heard of them
                 self.tx_wire.retract(first)
         if self._tx_flag_event_h is not None:
             self._tx_flag_event_h[3] = None
@@ -282,8 +307,11 @@ class UART:
         if start > now:
             q.append(start)
         byte = v & 0xFF
-        if self.tx_wire is not None:
+        if self._tx_eager:
             self.tx_wire.put(start, byte, self._tx_baud)
+        elif self.tx_wire is not None:
+            self._tx_out_starts.append(start)
+            self._tx_out_bytes.append(byte)
         if self.trace is not None:
             self.trace.uart_byte(self.name, "TX", start, byte, end)
         src = self.tx_src
