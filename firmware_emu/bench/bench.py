@@ -32,6 +32,7 @@ from typing import Callable
 from firmware_emu import board as wiring
 from firmware_emu.mcu import MCU, Clock, Wire
 from firmware_emu.mcu.trace.vcd_export import export_vcd
+from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import plant_from_scenario
 from protocol import link, ubx
 
@@ -234,6 +235,7 @@ class Bench:
             if pacer.start_wall is None:
                 pacer.start(self.now_s)
         slot = self.slot
+        audits = list(self.audits.values())
         while True:
             now = sched.now
             if end is not None and now >= end:
@@ -251,6 +253,8 @@ class Bench:
             if nxt == self._next_slice:
                 if slot is not None:
                     slot.service(nxt)
+                for audit in audits:        # on the slice grid, whatever the pacing
+                    audit.drain()
                 self._next_slice += self.slice_cycles
             if nxt == next_pace:
                 for s in self.services:
@@ -341,7 +345,8 @@ class Bench:
                 self.gps_port.close()
             if self._trace_path is not None:
                 self.mcu.stop_trace()
-                export_vcd(self._trace_path, self.vcd)
+                export_vcd(self._trace_path, partial_path(self.vcd))
+                finish_partial(self.vcd)
             close = getattr(self.board, "close", None)
             if close is not None:
                 close()
