@@ -110,3 +110,36 @@ def test_groundstation_core_does_not_import_firmware_or_plant():
     for f in (ROOT / "groundstation").rglob("*.py"):
         for _, name in _imports(f):
             assert name.split(".")[0] not in {"plant", "firmware_emu"}, f
+
+
+# -- the scheduler owns its entries (issue 10) ---------------------------------------------------
+SCHEDULER_PRIVATE = {"_heap", "_seq", "_cpu_seq", "_cpu_fn"}
+SCHEDULER = "firmware_emu/mcu/scheduler.py"
+
+
+def _private_scheduler_reads(path: pathlib.Path):
+    """(line, text) of every `x._heap`/`x._seq`/... where x is not `self`, and of `self._heap`
+    (only the scheduler has a heap)."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and node.attr in SCHEDULER_PRIVATE:
+            own = isinstance(node.value, ast.Name) and node.value.id == "self"
+            if not own or node.attr == "_heap":
+                yield node.lineno, ast.unparse(node)
+
+
+def test_no_module_but_the_scheduler_touches_its_heap_or_insertion_numbers():
+    found = []
+    for pkg in ALLOWED:
+        for path in sorted((ROOT / pkg).rglob("*.py")):
+            rel = path.relative_to(ROOT).as_posix()
+            if rel == SCHEDULER:
+                continue
+            found += [f"{rel}:{line}: {text}" for line, text in _private_scheduler_reads(path)]
+    assert found == [], "outside scheduler.py (use push/cancel/reserve/set_cpu):\n" + "\n".join(found)
+
+
+def test_the_scheduler_rule_sees_a_reach_into_the_heap(tmp_path):
+    p = tmp_path / "m.py"
+    p.write_text("def f(sched):\n    sched._seq += 1\n    return sched._heap[0]\n")
+    assert [t for _, t in _private_scheduler_reads(p)] == ["sched._seq", "sched._heap"]

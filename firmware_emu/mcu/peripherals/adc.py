@@ -78,7 +78,7 @@ class ADC:
 
     def reset(self):
         if self._handle is not None:
-            self._handle[3] = None
+            self.sched.cancel(self._handle)
         self._handle = None
         self.state = OFF
         self._ptr = 0
@@ -134,7 +134,7 @@ class ADC:
         adon = bool(v & 0x8000)
         if not adon:
             if self._handle is not None:
-                self._handle[3] = None
+                self.sched.cancel(self._handle)
                 self._handle = None
             self._auto_conv = None
             self.state = OFF

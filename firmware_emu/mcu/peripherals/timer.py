@@ -27,7 +27,7 @@ class Counter:
 
     def reset(self):
         if getattr(self, "handle", None) is not None:
-            self.handle[3] = None
+            self.sched.cancel(self.handle)
         self.handle = None
         self.on = False
         self.prescale = 1
@@ -64,7 +64,7 @@ class Counter:
 
     def _reschedule(self):
         if self.handle is not None:
-            self.handle[3] = None
+            self.sched.cancel(self.handle)
             self.handle = None
         if not self.on or self.pr == 0:
             return

@@ -117,7 +117,8 @@ class UART:
         # order, as (start, byte, baud, end): pruned by time, not by count, since a sender may
         # announce a whole message ahead (devices/serial_tx.py)
         self._recent = deque()
-        self._tx_flag_event_h = None
+        self._tx_flag_event_h = None   # the pending TX-flag entry (None once it has run) ...
+        self._tx_flag_at = None        # ... and its cycle
         self._tx_end = sched.now
         self.reset()
 
@@ -153,7 +154,7 @@ class UART:
         self._tx_queue.clear()
         self._tx_last_start = -1
         if self._tx_flag_event_h is not None:
-            self._tx_flag_event_h[3] = None
+            self.sched.cancel(self._tx_flag_event_h)
         self._tx_flag_event_h = None
         self._rx_fifo.clear()
         if self._rx_entry is not None:
@@ -218,9 +219,8 @@ class UART:
         utxen = bool(new & STA_UTXEN)
         if (new ^ cur) & STA_UTXISEL and self.tx_enabled:
             # the other interrupt mode raises the flag at other hand-overs: schedule afresh
-            h = self._tx_flag_event_h
-            if h is not None:
-                h[3] = None
+            if self._tx_flag_event_h is not None:
+                self.sched.cancel(self._tx_flag_event_h)
                 self._tx_flag_event_h = None
             self._schedule_tx_flag()
         if utxen and not self.tx_enabled:
@@ -245,7 +245,7 @@ class UART:
                 self.flush(None)             # announced: the wire's readers may have heard of them
                 self.tx_wire.retract(first)
         if self._tx_flag_event_h is not None:
-            self._tx_flag_event_h[3] = None
+            self.sched.cancel(self._tx_flag_event_h)
             self._tx_flag_event_h = None
 
     # -- status ------------------------------------------------------------------------------
@@ -321,16 +321,17 @@ class UART:
             # _schedule_tx_flag, inline for UTXISEL = 1 (a drained ring writes ~2000 bytes per
             # virtual second): the flag rises when this byte, the last, enters the shift register
             h = self._tx_flag_event_h
-            if h is not None and h[3] is not None:
-                if h[0] == start:
+            if h is not None:                      # pending (cleared when it runs)
+                if self._tx_flag_at == start:
                     return
-                h[3] = None
+                self.sched.cancel(h)
+            self._tx_flag_at = start
             self._tx_flag_event_h = self.sched.push(start, self._tx_flag_cb)
         else:
             # UTXISEL = 0: every hand-over raises the flag. A pending event is for an earlier
             # byte's hand-over (starts only grow) and schedules the next one when it runs
-            h = self._tx_flag_event_h
-            if h is None or h[3] is None:
+            if self._tx_flag_event_h is None:
+                self._tx_flag_at = start
                 self._tx_flag_event_h = self.sched.push(start, self._tx_flag_cb)
 
     def _next_tx_flag_cycle(self):
@@ -355,11 +356,12 @@ class UART:
         src = self.tx_src
         if src.flag and not src.enabled:
             return
-        h = self._tx_flag_event_h
-        if h is not None and h[3] is not None:
+        if self._tx_flag_event_h is not None:     # pending (cleared when it runs)
             return
         t = self._next_tx_flag_cycle()
-        self._tx_flag_event_h = None if t is None else self.sched.push(t, self._tx_flag_cb)
+        if t is not None:
+            self._tx_flag_at = t
+            self._tx_flag_event_h = self.sched.push(t, self._tx_flag_cb)
 
     def _tx_flag_event(self):
         self._tx_flag_event_h = None
@@ -370,6 +372,7 @@ class UART:
             q.popleft()
         if q and not (self.sfr.values[self._sta] & STA_UTXISEL):
             if not self.tx_src.flag or self.tx_src.enabled:
+                self._tx_flag_at = q[0]
                 self._tx_flag_event_h = self.sched.push(q[0], self._tx_flag_cb)
 
     def _tx_flag_hook(self):
