@@ -12,7 +12,7 @@ ISR's first instruction, and `retfie_cycles` after its last; RETFIE restores the
 in the same cycle are arbitrated together (highest priority, then natural order = lower IRQ number).
 
 What an interrupt costs here (docs/mcu.md, "The hot path"): the request (`request`, one pass over
-the few sources whose flag, enable and priority are all set), the entry (`_enter`: the stack, the
+the few sources whose flag, enable and priority are all set) and the entry (the stack, the
 IPL, one scheduler entry for the entry latency), the first instruction (`_begin`: the latency
 histogram, a fresh generator), the body (`_run`: each `yield n` advances time itself when nothing
 is due before its end, else it leaves one scheduler entry), RETFIE and the return (`_exit`, the
@@ -218,34 +218,34 @@ class CPU:
         return reqs[0] if reqs and reqs[0].priority > self.threshold else None
 
     def request(self, src=None):
-        """Arbitrate now: `src` raised a request (its flag, enable or priority changed with all three
-        set), or (None) the IPL or DISI changed."""
+        """Arbitrate now and take the best request if it beats the threshold: `src` raised a
+        request (its flag, enable or priority changed with all three set), or (None) the IPL or
+        DISI changed, or an ISR returned."""
         stack = self.stack
         if not stack:
             return
+        sched = self.sched
+        now = sched.now
         top = stack[-1]
-        if top.phase == ENTRY and top.entry_cycle == self.sched.now and top.source is not None:
+        if top.phase == ENTRY and top.entry_cycle == now and top.source is not None:
             # Requests of one cycle are arbitrated together: undo this cycle's entry, choose again.
-            self.sched.clear_cpu()
+            sched.clear_cpu()
             stack.pop()
             top.source.ctx = top
             self._set_ipl(top.prev_ipl)
         elif src is not None and src.priority <= self.threshold:
             return
         reqs = self._requests
-        if reqs and reqs[0].priority > self.threshold:       # _best_pending
-            self._enter(reqs[0])
-        elif stack[-1] is not top:
-            self._resume_top()
-
-    def _enter(self, src):
-        sched = self.sched
-        now = sched.now
+        if not reqs or reqs[0].priority <= self.threshold:
+            if stack[-1] is not top:
+                self._resume_top()
+            return
+        # the entry (DS70135 sec 5): the routine on top is preempted where it stands
+        src = reqs[0]
         if src.isr is None:
             raise NoISRError(
                 f"cycle {now}: interrupt {src.name} (IRQ {src.irq}, priority {src.priority}) was taken but "
                 f"no ISR is attached (the part would jump to the default interrupt vector)")
-        stack = self.stack
         top = stack[-1]
         st = top.state
         if st == COST:
@@ -394,10 +394,10 @@ class CPU:
             self.trace.isr_exit(src)
         self._set_ipl(ctx.prev_ipl)
         reqs = self._requests
-        if reqs and reqs[0].priority > self.threshold:       # _best_pending
-            self._enter(reqs[0])
-            return
-        self._resume_top()
+        if reqs and reqs[0].priority > self.threshold:
+            self.request()              # the next request beats the restored IPL: taken now
+        else:
+            self._resume_top()
 
     def _resume_top(self):
         """The routine on top may continue: an ISR above it has returned (or its entry was undone)."""

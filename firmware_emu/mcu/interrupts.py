@@ -5,10 +5,15 @@ registers); IFS0..2, IEC0..2 and IPC0..11 are views of them with the data sheet'
 (see irq_table.py). A flag raised on an enabled source whose priority beats the CPU's current
 threshold is a request the CPU arbitrates at once (DS70135 sec 5).
 """
+from bisect import insort
 from functools import partial
+from operator import attrgetter
 
 from .irq_table import IRQS, bit_prefix, enable_location, flag_location, priority_location
 from .stats import LatencyHistogram
+
+
+_rank = attrgetter("rank")
 
 
 class Source:
@@ -129,7 +134,7 @@ class InterruptController:
         src.flag = 1
         src.flag_cycle = self.sched.now
         if src.enabled and src.priority:
-            self._add_request(src)
+            insort(self.requests, src, key=_rank)
         if self.trace is not None:
             self.trace.flag(src, 1)
         if src.waiters:
@@ -164,7 +169,7 @@ class InterruptController:
             src.enabled = value
             if src.flag and src.priority:
                 if value:
-                    self._add_request(src)
+                    insort(self.requests, src, key=_rank)
                 else:
                     self.requests.remove(src)
             if src.owner_hook is not None:
@@ -181,20 +186,8 @@ class InterruptController:
                 if old:
                     self.requests.remove(src)
                 if value:
-                    self._add_request(src)
+                    insort(self.requests, src, key=_rank)
                     self.cpu.request(src)
-
-    def _add_request(self, src):
-        """Insert `src` in the CPU's order (the list holds a handful at most)."""
-        reqs = self.requests
-        if not reqs:
-            reqs.append(src)
-            return
-        rank = src.rank
-        i = len(reqs)
-        while i and reqs[i - 1].rank > rank:
-            i -= 1
-        reqs.insert(i, src)
 
     # -- register views --------------------------------------------------------------------
     def _reader(self, reg, kind):
