@@ -1,6 +1,8 @@
 """Memory flat in the flight's length (issue 10 item 4), as behaviour: what each of the bench's
-recorders holds after 80 s of flight is no more than after 20 s, within a stated margin; a
-recorder that kept something per sample would hold four times as much."""
+recorders holds after 125 s of flight is no more than after 65 s, within a stated margin, once
+every bounded window is full (the longest: the ground station's 60 s record of what it sent, for
+its plausibility checks; the audits' 10 s); a recorder that kept something per sample would
+hold about twice as much."""
 import gc
 import types
 
@@ -33,7 +35,7 @@ def held_objects(root, stop=()) -> int:
 
 
 def test_no_recorder_of_a_long_flight_grows_with_its_length(tmp_path):
-    scenario = load_scenario("thesis-wind-3-30", [], duration_s=80.0)
+    scenario = load_scenario("thesis-wind-3-30", [], duration_s=125.0)
     log = LogWriter(str(tmp_path / "flight.log"))
     peer = GroundStationPeer(scenario, log=log)
     bench = Bench(scenario, peer=peer,
@@ -41,26 +43,29 @@ def test_no_recorder_of_a_long_flight_grows_with_its_length(tmp_path):
     truth = TruthRecord(bench.errors.references, path=tmp_path / "truth.csv")
     bench.lockstep.recorders.append(truth.record)
     # the recorders, each counted without the bench's shared parts (the MCU, the wires)
-    stop = (bench, bench.mcu, bench.wires, bench.board, bench.plant, bench.lockstep, bench.feed)
+    # (a Wire keeps the frames its readers have not all taken, trimmed in chunks of 4096:
+    # bounded, but it would swing the count by thousands with the trim's phase)
+    stop = (bench, bench.mcu, bench.wires, *vars(bench.wires).values(), bench.board, bench.plant,
+            bench.lockstep, bench.feed)
     recorders = {"truth": truth, "errors": bench.errors, "peer": peer, "taps": bench.taps,
                  "audit radio-down": bench.audits["radio-down"],
                  "audit radio-up": bench.audits["radio-up"], "gps monitor": bench._gps_parser,
                  "truth feed": bench.feed, "lockstep": bench.lockstep}
     try:
-        bench.run(20.0)
-        at20 = {k: held_objects(r, stop=tuple(s for s in stop if s is not r)) for k, r in recorders.items()}
-        bench.run(80.0)
-        at80 = {k: held_objects(r, stop=tuple(s for s in stop if s is not r)) for k, r in recorders.items()}
+        bench.run(65.0)
+        at65 = {k: held_objects(r, stop=tuple(s for s in stop if s is not r)) for k, r in recorders.items()}
+        bench.run(125.0)
+        at125 = {k: held_objects(r, stop=tuple(s for s in stop if s is not r)) for k, r in recorders.items()}
     finally:
         bench.close()
         truth.close()
         log.close()
-    assert truth.rows is None and truth.count == 801          # 10 Hz from t = 0, streamed, none kept
+    assert truth.rows is None and truth.count == 1251         # 10 Hz from t = 0, streamed, none kept
     for name in recorders:
-        # bound: 10 % + 300 objects over the 20-s count (what is in flight at the moment
+        # bound: 10 % + 300 objects over the 65-s count (what is in flight at the moment
         # varies: packets within the audit's 10 s horizon, a partly parsed frame); 60 s more
         # of a row per 10 Hz sample would be 600 rows of >= 14 objects each
-        assert at80[name] <= at20[name] * 1.1 + 300, (name, at20[name], at80[name])
+        assert at125[name] <= at65[name] * 1.1 + 300, (name, at65[name], at125[name])
 
 
 def test_the_audit_keeps_a_silent_receivers_backlog_to_its_horizon_and_still_counts_it():
