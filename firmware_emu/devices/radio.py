@@ -25,8 +25,8 @@ overlays a window (the last scheduled window containing a byte wins). Bytes are 
 the link in the order the sender announced them, each once, so the random draws are the same
 whenever it happens: when `dst` has a listener that must hear of a byte as soon as it is
 announced (a UART: the uplink), at once; otherwise (the downlink, read by the bench's line ends)
-when something reads `dst` (the wire's upstream: `flush`, which relays everything announced so
-far), or before a fault change, a retraction or a look at the counters. A fault change applies to the bytes announced after it;
+when something reads `dst` (the wire's upstream: `flush`), or before a fault change, a
+retraction or a look at the counters. A fault change applies to the bytes announced after it;
 the bench schedules `[faults]` at start-up. If the sender retracts frames (its transmitter
 disabled or reset), the link retracts them on `dst` and takes them out of its counters.
 """
@@ -35,7 +35,6 @@ from __future__ import annotations
 import bisect
 import math
 from collections import deque
-from itertools import repeat
 from dataclasses import dataclass, replace
 
 from firmware_emu.devices.noise import sequential_generator
@@ -136,13 +135,10 @@ class RadioLink:
         self.flush(None)
 
     def flush(self, cycle) -> None:
-        """Relay every frame `src` has announced (whatever `cycle` a reader of `dst` asks up
-        to): each byte's fate is drawn in announcement order whenever that happens, and `dst`'s
-        readers take only what has completed, so relaying all of it costs no per-frame search for
-        the cycle and changes nothing downstream (a retraction is relayed, as when eager)."""
-        frames = self._in.take(None)
-        if frames:
-            self._relay(frames)
+        """Relay what `src` holds: every frame announced (None), or those that reach the far end
+        of `dst` by `cycle` (their stop bit on `src` ends by cycle - latency)."""
+        for starts, data, baud in self._in.take(None if cycle is None else cycle - self.latency_cycles):
+            self._relay(starts, data, baud)
 
     @property
     def log(self) -> list:
@@ -197,32 +193,25 @@ class RadioLink:
         self._burst_gap = self._gap(f.burst_probability)
         self._bit_gap = self._gap(f.bit_error_rate)
 
-    def _relay(self, frames) -> None:
-        """Pass `frames` ((start, byte, baud, end) from `src`, in order) to `dst`, each with the
+    def _relay(self, starts, data, baud) -> None:
+        """Pass frames (`starts`, `data` from `src`, in order, at `baud`) to `dst`, each with the
         faults of its start cycle."""
         lat = self.latency_cycles
-        baud = frames[0][2]
-        starts, data, bauds, _ = zip(*frames)            # one pass, in C
-        if bauds.count(baud) != len(bauds):
-            i = next(k for k, b in enumerate(bauds) if b != baud)   # the sender changed rate
-            self._relay(frames[:i])
-            self._relay(frames[i:])
-            return
         if self._transparent:
             # the common case, kept cheap: no faults at any time (so no random draws either)
-            self._passed += len(frames)
-            self.dst.put_many(list(map(lat.__add__, starts)), bytes(data), baud)
-            self._recent.extend(zip(starts[-64:], repeat(_CLEAN)))
+            self._passed += len(data)
+            self.dst.put_many([s + lat for s in starts], data, baud)
+            self._recent.extend([(s, _CLEAN) for s in starts[-64:]])
             return
-        starts = []
+        out_starts = []
         out_bytes = bytearray()
         one = self._one
-        for start, byte, _, _ in frames:
+        for start, byte in zip(starts, data):
             out = one(start, byte)
             if out is not None:
-                starts.append(start + lat)
+                out_starts.append(start + lat)
                 out_bytes.append(out)
-        self.dst.put_many(starts, bytes(out_bytes), baud)
+        self.dst.put_many(out_starts, bytes(out_bytes), baud)
 
     def _one(self, start: int, byte: int):
         """The fate of one byte: what `dst` gets (None: lost); counted and, if asked, logged."""
