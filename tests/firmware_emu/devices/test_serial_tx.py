@@ -38,8 +38,13 @@ def test_start_cycles_are_the_rounded_float_sums_at_any_baud(baud):
         assert first == want[0]
         expected += want
         free = _float_end(want[0], n, step)
-    got = [f[0] for f in reader.take(None)]
+    got = [f[0] for f in frames_of(reader.take(None))]
     assert got == expected and all(type(c) is int for c in got)
+
+
+def frames_of(runs) -> list[tuple[int, int, float]]:
+    """A reader's runs [(starts, data, baud)] as (start cycle, byte, baud) per frame."""
+    return [(s, b, baud) for starts, data, baud in runs for s, b in zip(starts, data)]
 
 
 def _float_end(first: int, n: int, step: float) -> float:
@@ -59,7 +64,7 @@ def test_backlog_counts_the_bytes_not_started_and_a_baud_change_resends_them():
     assert tx.backlog() == 8
     tx.set_baud(57600)
     # byte 1 ends at 1280 at the old rate; the 8 waiting bytes follow at 1280 cycles each
-    frames = reader.take(None)
+    frames = frames_of(reader.take(None))
     assert [f[1] for f in frames] == list(range(10))
     assert [f[0] for f in frames[2:]] == [1280 + 1280 * k for k in range(8)]
     assert all(f[2] == 57600 for f in frames[2:])
