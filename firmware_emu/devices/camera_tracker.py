@@ -28,11 +28,13 @@ from dataclasses import dataclass
 from typing import Callable
 
 from protocol import camera as camera_packets
+from protocol.sigframe import frame as sig_frame
 
 from firmware_emu.devices.frames import body_to_ned
-from firmware_emu.devices.noise import sequential_generator
+from firmware_emu.devices.noise import NormalDraws, sequential_generator
 from firmware_emu.devices.params import DeviceParams, require
 from firmware_emu.devices.serial_tx import SerialTransmitter
+from firmware_emu.devices.truth_access import fields_reader
 
 __all__ = ["CameraParams", "CameraTracker"]
 
@@ -72,7 +74,9 @@ class CameraTracker:
             raise ValueError("CameraTracker: truth_at is required (a function t_s -> plant.Truth)")
         self.params = p = params
         self.truth_at = truth_at
-        self._rng = sequential_generator(seed, "camera.pixels")
+        # the LED's pose: one request for the four fields (the bench's feed builds no Truth)
+        self._pose_at = fields_reader(truth_at, ("position_ned_m", "roll_rad", "pitch_rad", "yaw_rad"))
+        self._pixel_noise = NormalDraws(sequential_generator(seed, "camera.pixels"))
         self.focal_px = (p.image_px / 2.0) / math.tan(math.radians(p.fov_deg) / 2.0)
         a = math.radians(p.x_heading_deg)
         self._ex = (math.cos(a), math.sin(a))
@@ -88,15 +92,17 @@ class CameraTracker:
     def project(self, t_s: float) -> tuple[float, float] | None:
         """The LED's ideal image position (u, v) in pixels at t_s, None if at or below the camera."""
         p = self.params
-        truth = self.truth_at(t_s)
-        off = body_to_ned(p.led_body_m, truth.roll_rad, truth.pitch_rad, truth.yaw_rad)
-        pos = truth.position_ned_m
-        rel = tuple(pos[i] + off[i] - p.position_ned_m[i] for i in range(3))
-        h = -rel[2]
+        pos, roll, pitch, yaw = self._pose_at(t_s)
+        off = body_to_ned(p.led_body_m, roll, pitch, yaw)
+        cam = p.position_ned_m
+        h = -(pos[2] + off[2] - cam[2])
         if h <= 0:
             return None
-        xc = rel[0] * self._ex[0] + rel[1] * self._ex[1]
-        yc = rel[0] * self._ey[0] + rel[1] * self._ey[1]
+        rx = pos[0] + off[0] - cam[0]
+        ry = pos[1] + off[1] - cam[1]
+        ex, ey = self._ex, self._ey
+        xc = rx * ex[0] + ry * ex[1]
+        yc = rx * ey[0] + ry * ey[1]
         centre = p.image_px / 2.0
         return centre + self.focal_px * xc / h, centre + self.focal_px * yc / h
 
@@ -118,7 +124,7 @@ class CameraTracker:
         now = self._sched.now
         t = now / self._fcy
         packet = self.measure(t)
-        self._tx.send(camera_packets.encode(packet), now + self._latency_cycles)
+        self._tx.send(encode_track(packet), now + self._latency_cycles)
         nxt = self._first_cycle + round(self.frame * self._period_cycles)
         self._sched.at(max(nxt, now + 1), self._exposure)
 
@@ -131,9 +137,9 @@ class CameraTracker:
         if uv is not None:
             u, v = uv
             if p.pixel_noise_px:
-                du, dv = self._rng.standard_normal(2)
-                u += p.pixel_noise_px * float(du)
-                v += p.pixel_noise_px * float(dv)
+                du, dv = self._pixel_noise.pair()
+                u += p.pixel_noise_px * du
+                v += p.pixel_noise_px * dv
             x, y = round(u), round(v)
             if 0 <= x < n and 0 <= y < n:
                 valid = 1
@@ -156,6 +162,17 @@ class CameraTracker:
         self.frame += 1
         self.last_packet = packet
         return packet
+
+
+_TRACK = camera_packets.TRACK
+
+
+def encode_track(packet: dict) -> bytes:
+    """The TRACK packet of `measure`'s fields: protocol.camera.encode's bytes without its range
+    checks, which `measure`'s fields pass by construction (pixels 0..image_px - 1 <= 999, the
+    velocities clipped to 16 bits, frame and time wrapped, valid 0/1; test_camera.py compares
+    the two on the extremes). The checks were a fifth of the tracker's per-frame work."""
+    return sig_frame(_TRACK.signature, _TRACK.layout.pack_unchecked(packet))
 
 
 def _i16(v: int) -> int:
