@@ -5,6 +5,7 @@
                     [--gps PORT|FILE] [--peer NAME] [--set section.key=value ...]
     airship-emu serve --scenario NAME|FILE [--speed X] [--duration S] [--out DIR] [--tap ...]
                     [--vcd FILE] [--plant inprocess|pty] [--gps PORT|FILE] [--set ...]
+                    [--links DIR] [--disconnect PORT:AT_S[:UNTIL_S] ...]
     airship-emu scenarios
     airship-emu sweep SPEC.toml|--builtin NAME [--out DIR] [--workers N | --scheduler ADDRESS]
                     [--resume] [--quiet]                       (docs/sweeps.md)
@@ -62,6 +63,11 @@ def _parser() -> argparse.ArgumentParser:
     serve = sub.add_parser("serve", help="real time, radio and camera on pseudo-terminals")
     _common(serve)
     serve.add_argument("--out", help="write summary.json here when stopped")
+    serve.add_argument("--links", metavar="DIR", help="keep DIR/radio and DIR/camera symlinks to the ptys "
+                       "(stable paths for a ground station, also across --disconnect)")
+    serve.add_argument("--disconnect", action="append", default=[], metavar="PORT:AT_S[:UNTIL_S]",
+                       help="hang up the radio or camera pty at AT_S virtual seconds and open it again "
+                       "at UNTIL_S (a cable pulled, as the ground station sees it; needs --links)")
     sub.add_parser("scenarios", help="list the built-in scenarios")
     from .sweep.command import add_sweep_parser
     add_sweep_parser(sub)
@@ -112,10 +118,12 @@ def _main(argv) -> int:
                          vcd=args.vcd, plant=args.plant, peer=args.peer, gps=args.gps, quiet=args.quiet,
                          plots=not args.no_plots, timeline=args.timeline)
         else:
+            from .bench.port_disconnects import parse_disconnect
             from .bench.serve import serve_scenario
+            disconnects = [parse_disconnect(a) for a in args.disconnect]
             serve_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
                            out_dir=args.out, speed=args.speed, taps=taps, vcd=args.vcd,
-                           plant=args.plant, gps=args.gps)
+                           plant=args.plant, gps=args.gps, links_dir=args.links, disconnects=disconnects)
     except ScenarioError as e:      # anything wrong with what was asked (not a crash mid-run)
         print(f"error: {e}", file=sys.stderr)
         return 2

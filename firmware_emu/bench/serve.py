@@ -22,14 +22,18 @@ program, and the bench sees its commands as radio bytes only.
 from __future__ import annotations
 
 import json
+import os
 import select
 import signal
 import sys
+
+from plant.config import ScenarioError
 
 from .bench import Bench
 from .line import LineReceiver, LineSender
 from .pacer import Pacer, WallClock
 from .plant_driver import PlantLinkError
+from .port_disconnects import DisconnectSchedule
 from .pty_port import PtyPort
 from .run import configuration_errors, write_summary
 from .scenario import load_scenario
@@ -50,10 +54,14 @@ REFERENCES_NOTE = {
 class PtyGround:
     """The ground ends of the radio and camera lines on two ptys."""
 
-    def __init__(self, bench: Bench, radio: PtyPort | None = None, camera: PtyPort | None = None):
+    def __init__(self, bench: Bench, radio: PtyPort | None = None, camera: PtyPort | None = None,
+                 links_dir: str | None = None, disconnects=()):
         w = bench.wires
-        self.radio = radio or PtyPort("radio")
-        self.camera = camera or PtyPort("camera")
+        link = (lambda n: os.path.join(links_dir, n)) if links_dir else (lambda n: None)
+        self.radio = radio or PtyPort("radio", link=link("radio"))
+        self.camera = camera or PtyPort("camera", link=link("camera"))
+        self._fcy_hz = bench.fcy_hz
+        self.disconnects = DisconnectSchedule(list(disconnects))
         self.radio_down = LineReceiver(w.radio_down_ground, 115200)
         self.camera_in = LineReceiver(w.camera, 115200)
         self.radio_up = LineSender(w.radio_up_ground, 115200)
@@ -65,7 +73,8 @@ class PtyGround:
 
     def wait(self, timeout_s: float) -> None:
         """The pacer's wait: block until due or until a peer writes (read it now)."""
-        r, _, _ = select.select([self.radio.master, self.camera.master], [], [], max(0.0, timeout_s))
+        fds = [p.master for p in (self.radio, self.camera) if not p.down]
+        r, _, _ = select.select(fds, [], [], max(0.0, timeout_s))
         if r:
             self._collect()
 
@@ -74,6 +83,10 @@ class PtyGround:
         self.camera_bytes_ignored += len(self.camera.read())
 
     def service(self, cycle: int) -> None:
+        if self.disconnects:
+            for port, what in self.disconnects.due(cycle / self._fcy_hz):
+                p = self.radio if port == "radio" else self.camera
+                p.hang_up() if what == "down" else p.reconnect()
         data = self.radio_down.take(cycle)
         if data:
             self.radio.write(data)
@@ -90,19 +103,40 @@ class PtyGround:
         self.camera.close()
 
     def stats(self) -> dict:
-        return {"radio": self.radio.stats(), "camera": self.camera.stats(),
-                "camera_bytes_ignored": self.camera_bytes_ignored}
+        out = {"radio": self.radio.stats(), "camera": self.camera.stats(),
+               "camera_bytes_ignored": self.camera_bytes_ignored}
+        if self.disconnects.done:
+            out["disconnects"] = self.disconnects.done
+        return out
+
+
+def check_links(links_dir, disconnects) -> None:
+    """`--links DIR` can hold the ports' symlinks; `--disconnect` needs it (a reopened pty has a
+    new path). ScenarioError naming the option and the problem."""
+    if disconnects and not links_dir:
+        raise ScenarioError("--disconnect: needs --links DIR (a reopened pty gets a new path; the ground "
+                            "station opens DIR/radio or DIR/camera, which follow it)")
+    if not links_dir:
+        return
+    if os.path.exists(links_dir) and not os.path.isdir(links_dir):
+        raise ScenarioError(f"--links {links_dir}: not a directory")
+    for name in ("radio", "camera"):
+        path = os.path.join(links_dir, name)
+        if os.path.lexists(path) and not os.path.islink(path):
+            raise ScenarioError(f"--links {links_dir}: {path} exists and is not a symlink (not replaced)")
+    os.makedirs(links_dir, exist_ok=True)
 
 
 def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=(), out_dir=None,
                    speed=1.0, slice_s=0.002, taps=None, vcd=None, plant="inprocess", gps=None,
-                   make_board=None, stdout=None) -> dict:
+                   make_board=None, stdout=None, links_dir=None, disconnects=()) -> dict:
     stdout = stdout or sys.stdout
+    check_links(links_dir, disconnects)
     scenario = load_scenario(scenario_name, overrides, seed=seed)
     with configuration_errors():
         bench = Bench(scenario, plant=plant, ground="external", taps=taps, vcd=vcd, gps=gps,
                       make_board=make_board)
-    ground = PtyGround(bench)
+    ground = PtyGround(bench, links_dir=links_dir, disconnects=disconnects)
     pacer = Pacer(speed=speed, slice_s=slice_s, wait=ground.wait)
     bench.services.append(ground.service)     # (the --gps port's service is the bench's own)
     with stop_on_signals([], (signal.SIGINT, signal.SIGTERM)) as stopping:
