@@ -39,7 +39,7 @@ garbage: the rig adds this):
   the last good reading, at most 2 ticks older). Once flagged, only the 200 ms schedule tries
   again, once per slot; the first success clears the flag. A compass that stops answering is
   therefore flagged 40-60 ms after its first failed transaction (three attempts on three
-  ticks), or about 100 ms when each attempt hangs (an abandoned attempt costs one tick more).
+  ticks), or about 150 ms when each attempt hangs (an abandoned attempt costs one tick more).
 """
 from .. import board
 from ..mcu.waits import Until

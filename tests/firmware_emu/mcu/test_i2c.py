@@ -131,11 +131,17 @@ def test_illegal_brg_is_a_clear_error():
 
 # -- a line held low by a slave (the compass's fault target sda_low / scl_low) ------------------
 
-def test_scl_held_low_stalls_the_event_until_it_is_released_then_it_runs_its_whole_length():
+def _held(line):
+    """An MCU with the I2C master enabled at 100 kHz and `line` held low."""
     m = MCU()
     m.sfr.I2CBRG = BRG_100K
     m.sfr.I2CCON = 0x8000
-    m.i2c.hold_low("SCL", True)
+    m.i2c.hold_low(line, True)
+    return m
+
+
+def test_scl_held_low_stalls_the_event_until_it_is_released_then_it_runs_its_whole_length():
+    m = _held("SCL")
     m.sfr.I2CCON.SEN = 1
     m.run_for(0.005)
     assert m.sfr.I2CCON.SEN == 1 and not m.irq["MI2C"].flag        # never ends while held
@@ -148,10 +154,7 @@ def test_scl_held_low_stalls_the_event_until_it_is_released_then_it_runs_its_who
 
 
 def test_i2cen_off_frees_a_master_stalled_by_scl():
-    m = MCU()
-    m.sfr.I2CBRG = BRG_100K
-    m.sfr.I2CCON = 0x8000
-    m.i2c.hold_low("SCL", True)
+    m = _held("SCL")
     m.sfr.I2CCON.SEN = 1
     m.sfr.I2CCON = 0
     m.sfr.I2CCON = 0x8000
@@ -162,10 +165,7 @@ def test_i2cen_off_frees_a_master_stalled_by_scl():
 
 @pytest.mark.parametrize("op", ["SEN", "PEN", "TRN"])
 def test_sda_held_low_ends_each_event_in_a_bus_collision_after_half_a_period(op):
-    m = MCU()
-    m.sfr.I2CBRG = BRG_100K
-    m.sfr.I2CCON = 0x8000
-    m.i2c.hold_low("SDA", True)
+    m = _held("SDA")
     t0 = m.now
     if op == "TRN":
         m.sfr.I2CTRN = 0x42
