@@ -8,6 +8,8 @@
     airship-emu scenarios
     airship-emu sweep SPEC.toml|--builtin NAME [--out DIR] [--workers N | --scheduler ADDRESS]
                     [--resume] [--quiet]                       (docs/sweeps.md)
+    airship-emu faults [--scenario BASE] [--only TARGET,...] [--out DIR] [--jobs N]
+                    [--matrix FILE.toml] [--duration S] [--seed N] [--set ...]   (docs/faults.md)
 
 A bad scenario or argument prints `error: <field>: <problem>` on stderr and exits 2. Ctrl-C
 during a run stops it and still writes its outputs (exit 0); before the run has begun (while it
@@ -65,6 +67,8 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("scenarios", help="list the built-in scenarios")
     from .sweep.command import add_sweep_parser
     add_sweep_parser(sub)
+    from .campaign.command import add_faults_parser
+    add_faults_parser(sub)
     return ap
 
 
@@ -97,6 +101,9 @@ def _main(argv) -> int:
         if args.command == "sweep":
             from .sweep.command import sweep_command
             return sweep_command(args)
+        if args.command == "faults":
+            from .campaign.command import faults_command
+            return faults_command(args)
         try:
             taps = parse_tap_args(args.tap)
         except ValueError as e:

@@ -41,7 +41,8 @@ from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
-           "clear_outputs", "FLIGHT_LOG", "OUTPUT_FILES"]
+           "clear_outputs", "FLIGHT_LOG", "OUTPUT_FILES",
+           "partial_path", "finish_partial"]    # (the one partial-file writer, for other outputs)
 
 FLIGHT_LOG = "flight.log"
 # what a run may write into --out (groundstation's csv_export names its four CSV files); plots/
