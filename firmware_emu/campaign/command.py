@@ -37,7 +37,7 @@ def faults_command(args) -> int:
     from ..bench.board_assembly import GondolaBoard
     from ..sweep.engine import default_workers
     from .matrix import MatrixError, builtin_matrix_paths, load_matrix, select_targets
-    from .runner import DEFAULT_BASE, run_campaign
+    from .runner import DEFAULT_BASE, CampaignFailure, run_campaign
     if args.jobs is not None and args.jobs < 1:
         raise MatrixError(f"--jobs: must be >= 1, got {args.jobs}")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
@@ -46,9 +46,13 @@ def faults_command(args) -> int:
     rows = select_targets(rows, args.only, GondolaBoard.fault_targets)
     if not rows:
         raise MatrixError("the matrix has no rows")
-    result = run_campaign(args.scenario or DEFAULT_BASE, rows, out_dir=args.out,
-                          jobs=args.jobs or default_workers(), duration_s=args.duration,
-                          seed=args.seed, overrides=args.set, quiet=args.quiet)
+    try:
+        result = run_campaign(args.scenario or DEFAULT_BASE, rows, out_dir=args.out,
+                              jobs=args.jobs or default_workers(), duration_s=args.duration,
+                              seed=args.seed, overrides=args.set, quiet=args.quiet)
+    except CampaignFailure as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
     if not args.quiet:
         from .report import markdown_table
         print(markdown_table(result.rows), end="")

@@ -95,14 +95,16 @@ def parse_matrix(data: dict, source: str) -> list[FaultRow]:
         for key in r:
             if key not in ROW_KEYS:
                 raise MatrixError(f"{where}.{key}: unknown key (known: {', '.join(ROW_KEYS)})")
-        for key in REQUIRED:
-            if key not in r:
-                raise MatrixError(f"{where}.{key}: missing")
+        if "name" not in r:
+            raise MatrixError(f"{where}.name: missing")
         name = r["name"]
         if not isinstance(name, str) or not name or any(c.isspace() or c in ",|" for c in name):
             raise MatrixError(f"{where}.name: expected a non-empty name without spaces, commas or "
                               f"'|', got {name!r}")
         where = f"{source} row[{i}] ({name})"
+        for key in REQUIRED:
+            if key not in r:
+                raise MatrixError(f"{where}.{key}: missing")
         if not isinstance(r["target"], str):
             raise MatrixError(f"{where}.target: expected the name of a fault target, got {r['target']!r}")
         at_s = _time(f"{where}.at_s", r["at_s"])

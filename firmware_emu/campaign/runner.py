@@ -21,14 +21,18 @@ from ..bench.scenario import named_scenarios
 from .flight import build_row_scenario, fly_row
 from .matrix import FaultRow, MatrixError, check_rows_against_board
 from .report import write_report
-from .verdicts import (FRAME_S, LAG_WINDOW_TAUS, PWM_SLACK, RECOVERY_HOLD_S, SLICE_S,
+from .verdicts import (DETECTION_GRACE_S, FRAME_S, LAG_WINDOW_TAUS, PWM_SLACK, RECOVERY_HOLD_S, SLICE_S,
                        THRUST_TOLERANCE_N, judge, window_stats)
 
-__all__ = ["run_campaign", "CampaignResult", "DEFAULT_BASE", "base_for_workers"]
+__all__ = ["run_campaign", "CampaignResult", "CampaignFailure", "DEFAULT_BASE", "base_for_workers"]
 
 # station keeping: 3 m/s from 30 deg on the 20 m tether, both controllers holding the airship
 # over the anchor and into the wind (thesis 5.3, fig 5.32-5.36; the scenario `make run` flies)
 DEFAULT_BASE = "thesis-wind-3-30"
+
+
+class CampaignFailure(Exception):
+    """The campaign cannot judge its rows (the fault-free reference flight failed): exit 1."""
 
 
 @dataclass
@@ -128,7 +132,7 @@ def run_campaign(base: str, rows: list[FaultRow], *, out_dir: str = "out/faults"
     records = _fly_all(jobs, args, log)
     reference = records[0]
     if not reference["survived"]:
-        raise RuntimeError(f"the fault-free reference flight of {scenario.name} failed: {reference['error']}")
+        raise CampaignFailure(f"the fault-free reference flight of {scenario.name} failed: {reference['error']}")
     judged = [judge(r.to_dict(), rec, reference) for r, rec in zip(rows, records[1:])]
     ref_err = reference["errors"]
     summary = {
@@ -145,7 +149,8 @@ def run_campaign(base: str, rows: list[FaultRow], *, out_dir: str = "out/faults"
             "recovery_hold_s": RECOVERY_HOLD_S, "thrust_tolerance_n": THRUST_TOLERANCE_N,
             "pwm_slack": PWM_SLACK, "lag_window_time_constants": LAG_WINDOW_TAUS,
             "stop_allowance": f"motor_timeout_ms + {FRAME_S:g} s (a PWM frame) + {SLICE_S:g} s (sampling)",
-            "detected": "every signal of detected_by in its fault state at a slice in [at_s, until_s]",
+            "detected": f"every signal of detected_by in its fault state at a slice in "
+                        f"[at_s, until_s + {DETECTION_GRACE_S:g} s]",
             "corrupt_acted_on": "the bench's audit, both radio directions: accepted packets never sent"},
         "rows": [{k: v for k, v in r.items()} for r in judged],
         "failed": [{"row": n, "verdicts": v} for n, v in

@@ -16,8 +16,10 @@ each can be fed a synthetic series (tests/firmware_emu/test_campaign_verdicts.py
   directions: packets the ground station accepted (past the parser and its plausibility checks)
   or the firmware accepted that their sender never sent. Must be 0.
 - detected: every signal of `detected_by` is in its fault state at some slice in
-  [at_s, until_s] (a signal already raised at at_s counts at latency 0); the latency is from
-  at_s to the latest of those first instants.
+  [at_s, until_s + DETECTION_GRACE_S] (a signal already raised at at_s counts at latency 0);
+  the latency is from at_s to the latest of those first instants. The grace is the station's
+  default link_timeout_s (1 s): a silence is noticed that long after it began, and a gap in a
+  packet counter only when the packets come back, after the fault.
 - recovered: the first instant t >= until_s from which heading and position errors both stay
   within their bands to the end of the flight, for at least RECOVERY_HOLD_S; the recovery time
   is t - until_s. The bands: each error's largest |value| in the fault-free flight of the same
@@ -31,7 +33,7 @@ import math
 
 import numpy as np
 
-__all__ = ["THRUST_TOLERANCE_N", "PWM_SLACK", "RECOVERY_HOLD_S", "FRAME_S", "SLICE_S",
+__all__ = ["THRUST_TOLERANCE_N", "PWM_SLACK", "RECOVERY_HOLD_S", "FRAME_S", "SLICE_S", "DETECTION_GRACE_S",
            "steady_thrust_n", "thrust_excess_n", "stop_delays_s", "motors_safe", "detection",
            "band_from_reference", "recovery_s", "window_stats", "corrupt_acted_on"]
 
@@ -40,6 +42,7 @@ PWM_SLACK = 0.002
 RECOVERY_HOLD_S = 5.0
 FRAME_S = 0.020           # the PWM frame the firmware's watchdog counts (firmware/motors.py)
 SLICE_S = 0.010           # the peer slice at which the applied command is sampled
+DETECTION_GRACE_S = 1.0   # groundstation/config.py DEFAULT_LINK_TIMEOUT_S
 LAG_WINDOW_TAUS = 10.0
 
 
@@ -133,15 +136,16 @@ def corrupt_acted_on(trust: dict) -> int:
     return int(sum(a["accepted_corrupt"] for a in trust.values()))
 
 
-def detection(transitions: dict, at_s: float, until_s: float) -> tuple[bool, float | None, dict]:
-    """(every signal rose in [at_s, until_s]; the latency of the latest; per signal latency or
-    None). `transitions[signal]`: (t_s, in fault) changes in time order."""
+def detection(transitions: dict, at_s: float, until_s: float,
+              grace_s: float = DETECTION_GRACE_S) -> tuple[bool, float | None, dict]:
+    """(every signal rose in [at_s, until_s + grace_s]; the latency of the latest; per signal
+    latency or None). `transitions[signal]`: (t_s, in fault) changes in time order."""
     per: dict[str, float | None] = {}
     for name, changes in transitions.items():
         state = False
         first = None
         for t, on in changes:
-            if t > until_s:
+            if t > until_s + grace_s:
                 break
             if t < at_s:
                 state = on
