@@ -125,3 +125,18 @@ def test_bad_options_are_one_line_and_exit_2_leaving_out_as_it_was(tmp_path, cap
     assert message in err and err.count("\n") == 1
     assert (out / "faults.csv").read_text() == "an earlier campaign's\n"
     assert sorted(p.name for p in out.iterdir()) == ["faults.csv"]
+
+
+@pytest.mark.parametrize("name, problem", [
+    ("status:motor_timeout", None), ("status:gps_fix", None), ("gs:radio", None),
+    ("gs:camera_link", None), ("count:radio.checksum_errors", None), ("count:camera.implausible", None),
+    ("gondola:cmd_bad", None),
+    ("gondola:cmd_worse", "unknown gondola counter 'cmd_worse'"),
+    ("radio", "expected \"status:<bit>\""),
+    ("wire:radio", "unknown signal kind 'wire'"),
+    ("count:uplink.good", "expected count:<port>.<counter>"),
+])
+def test_the_signals_a_row_may_name(name, problem):
+    from firmware_emu.bench.peers.station_watch import signal_problem
+    got = signal_problem(name)
+    assert got is None if problem is None else problem in got
