@@ -9,6 +9,7 @@ Two kinds:
   depends only on (seed, stream, t) and never on what was asked before.
 - `sequential_generator`: a numpy Generator for a stream whose draws happen in a fixed order
   (GPS epochs, compass measurements, radio bytes): deterministic because the order is.
+  `NormalDraws(generator)` hands out its N(0, 1) draws a pair at a time, drawn in blocks.
 
 Stream ids are the first 8 bytes of SHA-256 of the stream's name: stable across runs, platforms
 and Python versions (Python's hash() is salted per process and is not used).
@@ -20,7 +21,7 @@ import math
 
 import numpy as np
 
-__all__ = ["stream_id", "GridNoise", "sequential_generator", "GaussMarkov"]
+__all__ = ["stream_id", "GridNoise", "sequential_generator", "GaussMarkov", "NormalDraws"]
 
 BLOCK = 4096        # cells per generated block
 _CACHE_BLOCKS = 4   # blocks kept per stream (evaluation is nearly monotonic in time)
@@ -47,7 +48,8 @@ class GridNoise:
     `std` = 0 gives exact zeros without drawing anything.
     """
 
-    __slots__ = ("seed", "name", "std", "cell_s", "_inv_cell", "_blocks", "_order")
+    __slots__ = ("seed", "name", "std", "cell_s", "_inv_cell", "_blocks", "_order", "_scaled_blocks",
+                 "_lo", "_scaled")
 
     def __init__(self, seed: int, name: str, std: float, cell_s: float) -> None:
         if not (math.isfinite(std) and std >= 0):
@@ -62,6 +64,11 @@ class GridNoise:
         self._inv_cell = 1.0 / self.cell_s
         self._blocks: dict[int, list[float]] = {}
         self._order: list[int] = []
+        # value()'s blocks as std x N(0, 1) (the products it returns), and the one it used last,
+        # from cell _lo on: evaluation is nearly monotonic, so most calls index that and return
+        self._scaled_blocks: dict[int, list[float]] = {}
+        self._lo = -BLOCK
+        self._scaled: list[float] = []
 
     def _block(self, b: int) -> list[float]:
         rng = np.random.Generator(np.random.PCG64(_seed_sequence(self.seed, self.name, b)))
@@ -71,7 +78,9 @@ class GridNoise:
         self._blocks[b] = z
         self._order.append(b)
         if len(self._order) > _CACHE_BLOCKS:
-            del self._blocks[self._order.pop(0)]
+            old = self._order.pop(0)
+            del self._blocks[old]
+            self._scaled_blocks.pop(old, None)
         return z
 
     def unit(self, t_s: float) -> float:
@@ -86,16 +95,25 @@ class GridNoise:
         return z[i]
 
     def value(self, t_s: float) -> float:
+        """std x unit(t_s) (exactly 0.0 for std = 0)."""
+        k = int(t_s * self._inv_cell) - self._lo
+        if 0 <= k < BLOCK and t_s >= 0:        # the block used last: a hot path of every analog device
+            return self._scaled[k]
         std = self.std
         if std == 0.0:
             return 0.0
-        if t_s < 0:                            # unit(t_s), inline: a hot path of every analog device
+        if t_s < 0:
             raise ValueError(f"{self.name}: noise asked for negative time {t_s!r}")
         b, i = divmod(int(t_s * self._inv_cell), BLOCK)
-        z = self._blocks.get(b)
-        if z is None:
-            z = self._block(b)
-        return std * z[i]
+        zs = self._scaled_blocks.get(b)
+        if zs is None:
+            z = self._blocks.get(b)
+            if z is None:
+                z = self._block(b)
+            zs = self._scaled_blocks[b] = [std * x for x in z]
+        self._lo = b * BLOCK
+        self._scaled = zs
+        return zs[i]
 
 
 class GaussMarkov:
@@ -132,3 +150,30 @@ class GaussMarkov:
             self._x = a * self._x + math.sqrt(1.0 - a * a) * self.sigma * float(self._rng.standard_normal())
             self._t = t_s
         return self._x
+
+
+class NormalDraws:
+    """N(0, 1) draws of a Generator a pair at a time (`pair()`), drawn `block` at once: the same
+    numbers in the same order as `generator.standard_normal(2)` call after call (numpy's
+    Generator fills an array one draw after another from its bit stream, keeping nothing between
+    calls, so a block of n is the next n draws; tests/firmware_emu/devices/test_noise.py checks
+    it), without a numpy call per pair. Only for a stream nothing else draws from."""
+
+    __slots__ = ("_rng", "_block", "_z", "_i")
+
+    def __init__(self, generator: np.random.Generator, block: int = 1024) -> None:
+        if block < 2 or block % 2:
+            raise ValueError(f"NormalDraws: block must be an even number >= 2, got {block!r}")
+        self._rng = generator
+        self._block = block
+        self._z: list[float] = []
+        self._i = 0
+
+    def pair(self) -> tuple[float, float]:
+        i = self._i
+        z = self._z
+        if i == len(z):
+            z = self._z = self._rng.standard_normal(self._block).tolist()
+            i = 0
+        self._i = i + 2
+        return z[i], z[i + 1]
