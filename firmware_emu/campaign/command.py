@@ -4,7 +4,8 @@ line's side of runner.run_campaign.
 
 Exit status: 0 every row holds what it must; 1 a row does not (one line per row on stderr,
 naming the row and the verdicts), or the fault-free reference flight failed; 2 a bad option or
-matrix file (one line naming the field), before any flight.
+matrix file (one line naming the field), before any flight; 130 Ctrl-C (the outputs are written
+only at the end: an interrupted campaign leaves --out as it was).
 """
 from __future__ import annotations
 
@@ -53,6 +54,9 @@ def faults_command(args) -> int:
     except CampaignFailure as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:       # the flights in the pool are ended by the runner
+        print(f"faults: interrupted; nothing written to {args.out}", file=sys.stderr)
+        return 130
     if not args.quiet:
         from .report import markdown_table
         print(markdown_table(result.rows), end="")

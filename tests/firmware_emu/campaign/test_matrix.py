@@ -35,17 +35,10 @@ def test_the_builtin_matrix_loads_with_unique_names_and_board_targets():
     assert {"radio-down", "radio-up"} <= {r.target for r in rows}
 
 
-def test_a_good_row_and_its_fault_event():
-    (row,) = load_matrix([GOOD and write_tmp(GOOD)])
+def test_a_good_row_and_its_fault_event(tmp_path):
+    (row,) = load_matrix([write(tmp_path, GOOD)])
     assert row.fault_event() == {"at_s": 5.0, "until_s": 8.0, "target": "radio-down", "outage": True}
     assert row.must_hold == ("survived", "motors_safe", "no_corrupt_acted_on", "detected", "recovered")
-
-
-def write_tmp(text, _n=[0]):
-    import tempfile
-    import pathlib
-    d = pathlib.Path(tempfile.mkdtemp())
-    return write(d, text)
 
 
 BAD = [
