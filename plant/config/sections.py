@@ -42,7 +42,8 @@ _WIND_KEYS = {
     "schedule": {"points", "interpolation"},
     "thesis_random": {"speed_mps", "from_deg", "speed_jitter_mps", "speed_period_s",
                       "direction_jitter_deg", "direction_period_s"},
-    "dryden": {"speed_mps", "from_deg", "altitude_m", "w20_mps", "sample_s", "include_mean"},
+    "dryden": {"speed_mps", "from_deg", "altitude_m", "w20_mps", "sample_s", "include_mean", "rotational",
+               "span_m"},
     "gust": {"start_s", "duration_s", "amplitude_mps", "from_deg", "down_amplitude_mps"},
     "composite": {"components"},
 }
@@ -98,7 +99,9 @@ def wind_from_table(table: dict, seed, section: str = "wind"):
         w20 = non_negative("w20_mps", g("w20_mps", speed))
         frm = g("from_deg", 0.0)
         turb = DrydenTurbulence(speed, frm, seed, positive("altitude_m", g("altitude_m", 20.0)),
-                                w20, positive("sample_s", g("sample_s", 0.05)))
+                                w20, positive("sample_s", g("sample_s", 0.05)),
+                                rotational=g("rotational", True, "bool"),
+                                span_m=positive("span_m", g("span_m", 2.2)))
         if g("include_mean", True, "bool"):
             return CompositeWind([ConstantWind(speed, frm), turb])
         return turb
