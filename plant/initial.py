@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from plant.dynamics.kinematics import quaternion_from_euler, rotation_matrix
 from plant.parameters import PlantParams, derive
 from plant.parameters.checks import ParameterError, describe, finite, finite_triple
 
@@ -63,4 +64,12 @@ class InitialState:
         stretch = 0.0
         if te.model == "elastic":
             stretch = max(derive(a).net_lift_n, 0.0) / te.stiffness_n_per_m
-        return 0.0, 0.0, -(te.length_m + stretch)
+        if tuple(te.attachment_body_m) == (0.0, 0.0, 0.0):
+            return 0.0, 0.0, -(te.length_m + stretch)
+        # the tether's attachment point above the anchor, the COV where the attitude puts it
+        q = quaternion_from_euler(math.radians(self.roll_deg), math.radians(self.pitch_deg),
+                                  math.radians(self.yaw_deg))
+        r = rotation_matrix(*q)
+        ax, ay, az = (float(c) for c in te.attachment_body_m)
+        return (-(r[0] * ax + r[1] * ay + r[2] * az), -(r[3] * ax + r[4] * ay + r[5] * az),
+                -(te.length_m + stretch) - (r[6] * ax + r[7] * ay + r[8] * az))

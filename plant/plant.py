@@ -23,6 +23,7 @@ from plant.initial import InitialState
 from plant.integrator import make_rk4_step
 from plant.parameters import PlantParams
 from plant.truth import Truth, build_truth, make_measures
+from plant.wind.base import wind_is_rotational
 from plant.wind.constant import ConstantWind
 
 DEFAULT_STEP_S = 0.05   # RK4; error vs solve_ivp in docs/plant.md
@@ -39,12 +40,15 @@ class Plant:
         self.initial.check_above_ground(self.params)
         self.step_s = float(step_s)
         self.ground_wind_altitude_m = ground_wind_altitude_m
-        full = derivative_with_extras(self.params)
-        f = derivative_closure(self.params, full)
-        self._f = specialise(f)                     # = make_derivative(params)
-        self._rk4 = make_rk4_step(f, self.step_s)   # f inlined at its four stages
+        # a wind with rotational gusts (Dryden's p_g, q_g, r_g) gives 6 numbers a sample, the others 3
+        rotational = wind_is_rotational(self.wind)
+        self._sample = self.wind.velocity_rotation_ned if rotational else self.wind.velocity_ned
+        full = derivative_with_extras(self.params, rotational)
+        f = derivative_closure(self.params, full, rotational)
+        self._f = specialise(f)                     # = make_derivative(params, rotational)
+        self._rk4 = make_rk4_step(f, self.step_s, rotational)   # f inlined at its four stages
         a = self.params.airship
-        self._measures = specialise(make_measures(full, a.gondola_distance_m, a.gravity_mps2))
+        self._measures = specialise(make_measures(full, a.gondola_distance_m, a.gravity_mps2, rotational))
         self._n = 0
         self._t1 = self._t2 = 0.0
         self._k1 = None     # f at (state, thrust, wind) as truth() computed it: the next step's k1
@@ -82,7 +86,7 @@ class Plant:
         return self._s
 
     def _wind_at(self, t_s: float):
-        return self.wind.velocity_ned(t_s, -self._s[2])
+        return self._sample(t_s, -self._s[2])
 
     def step(self) -> None:
         self._run(1)
@@ -103,7 +107,7 @@ class Plant:
         s = self._s
         t1, t2 = self._t1, self._t2
         rk4 = self._rk4
-        velocity_ned = self.wind.velocity_ned
+        velocity_ned = self._sample
         w0 = self._w0
         k1 = self._k1
         self._k1 = None
@@ -135,7 +139,7 @@ class Plant:
             "roll_rad": roll, "pitch_rad": pitch, "yaw_rad": yaw,
             "velocity_body_mps": s[7:10], "rates_body_rps": s[10:13],
             "specific_force_gondola_mps2": m[14:17], "air_velocity_gondola_body_mps": m[17:20],
-            "wind_ned_mps": tuple(w), "wind_ground_ned_mps": self.wind.velocity_ned(t, self.ground_wind_altitude_m),
+            "wind_ned_mps": tuple(w[:3]), "wind_ground_ned_mps": self.wind.velocity_ned(t, self.ground_wind_altitude_m),
             "tether_tension_n": m[13], "on_ground": self._ground_contact and m[23] >= -1e-3,
             "heading_deg": math.degrees(yaw) % 360.0, "thrust_n": (self._t1, self._t2),
             "quaternion": s[3:7]})

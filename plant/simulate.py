@@ -25,7 +25,7 @@ OWNED_ELSEWHERE_ARRAYS = {"operator", "script"}     # [[operator]], [[script]]: 
 # Chapter 2's aerodynamics are incompressible: a body speed, or a hull-tip speed |omega| L/2,
 # beyond the speed of sound is no flight of this model but a numerical divergence.
 SPEED_OF_SOUND_MPS = 340.0
-LARGEST_STABLE_STEP_S = 0.5     # measured over every named scenario (docs/plant.md "The integrator and its step")
+LARGEST_STABLE_STEP_S = 0.45    # measured over every named scenario (docs/plant.md "The integrator and its step")
 
 
 class PlantDiverged(FloatingPointError):

@@ -40,17 +40,25 @@ def build_truth(values: dict) -> Truth:
 _new = object.__new__
 
 
-def make_measures(derivative_with_extras, gondola_distance_m: float, gravity_mps2: float):
+def make_measures(derivative_with_extras, gondola_distance_m: float, gravity_mps2: float,
+                  rotational_wind: bool = False):
     """measures(s, t1, t2, wind) -> the numbers of the truth at state s (flat, for specialise):
     the 13 of the state derivative, the tether tension, the specific force and the air velocity
     at the gondola (body axes), roll, pitch, yaw, and the gondola's depth below the ground plane.
-    `wind`: at the airship, NED."""
+    `wind`: at the airship, NED; with `rotational_wind` followed by the air's angular velocity
+    (which the derivative reads; the air at the gondola is the wind at the COV: the gust gradients
+    are along the hull and across it, not down to the gondola)."""
     rc, g = gondola_distance_m, gravity_mps2
+    rotational = bool(rotational_wind)
 
     def measures(s, t1, t2, wind):
-        wn, we, wd = wind
+        if rotational:
+            wn, we, wd, gn, ge, gd = wind
+        else:
+            wn, we, wd = wind
+            gn, ge, gd = 0.0, 0.0, 0.0
         xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd_, pd, qd, rd, tension, normal, \
-            r11, r12, r13, r21, r22, r23, gx, gy, gz = derivative_with_extras(s, t1, t2, wn, we, wd)
+            r11, r12, r13, r21, r22, r23, gx, gy, gz = derivative_with_extras(s, t1, t2, wn, we, wd, gn, ge, gd)
         x, y, z, q0, q1, q2, q3, u, v, w, p, q, r = s
         # (gx, gy, gz) = R^T e_z, the down direction in body axes. The acceleration of the gondola
         # point (0, 0, rc): v_dot + w x v + w_dot x r + w x (w x r); w_dot x r and w x r have z = 0

@@ -8,6 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from plant.dynamics.equations import make_derivative
+from plant.wind.base import wind_is_rotational
 from plant.plant import DEFAULT_STEP_S
 from plant.simulate import prepare, thrust_changes
 
@@ -31,8 +32,10 @@ def compare_with_solve_ivp(scenario: str, duration_s: float | None = None, step_
                            rtol: float = 1e-9, atol: float = 1e-9) -> dict:
     run = prepare(scenario, duration_s, step_s=step_s)
     plant, thrust = run.plant, run.thrust
-    f = make_derivative(plant.params)
     wind = plant.wind
+    rotational = wind_is_rotational(wind)
+    f = make_derivative(plant.params, rotational)
+    sample = wind.velocity_rotation_ned if rotational else wind.velocity_ned
     t_end = int(run.duration_s)
     samples = np.arange(1, t_end + 1, dtype=float)
 
@@ -62,7 +65,7 @@ def compare_with_solve_ivp(scenario: str, duration_s: float | None = None, step_
     for (a, b), (t1, t2) in zip(zip(edges, edges[1:]), pairs):
         inside = samples[(samples > a) & (samples <= b)]
         t_eval = inside if inside.size and inside[-1] == b else np.append(inside, b)
-        sol = solve_ivp(lambda t, y: f(y, t1, t2, *wind.velocity_ned(t, -y[2])), (a, b), s,
+        sol = solve_ivp(lambda t, y: f(y, t1, t2, *sample(t, -y[2])), (a, b), s,
                         method="DOP853", rtol=rtol, atol=atol, t_eval=t_eval)
         if not sol.success:
             raise RuntimeError(f"solve_ivp failed on {scenario}: {sol.message}")

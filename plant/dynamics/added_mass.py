@@ -10,7 +10,9 @@ from __future__ import annotations
 
 
 def make_added_mass_coupling(a11, a22, a33, a44, a55, a66, a26, a35):
-    def added_mass_coupling(ur, vr, wr, p, q, r, wbx, wby, wbz):
+    """(coupling, coupling_in_wind): tau_M of eq 2.15 on a velocity (u, v, w) and the rates; and
+    the same on the air-relative velocity with the frame term of a steady wind w_b (body axes)."""
+    def added_mass_coupling(ur, vr, wr, p, q, r):
         # a = M11 v_r + M12 w,  b = M21 v_r + M22 w  (eq 2.14, 2.28 block structure)
         ax = a11 * ur
         ay = a22 * vr + a26 * r
@@ -19,12 +21,12 @@ def make_added_mass_coupling(a11, a22, a33, a44, a55, a66, a26, a35):
         by = a55 * q + a35 * wr
         bz = a66 * r + a26 * vr
         # tau_M = -[w x a; v_r x a + w x b]
-        fx = -(q * az - r * ay)
-        fy = -(r * ax - p * az)
-        fz = -(p * ay - q * ax)
-        mx = -(vr * az - wr * ay + q * bz - r * by)
-        my = -(wr * ax - ur * az + r * bx - p * bz)
-        mz = -(ur * ay - vr * ax + p * by - q * bx)
+        return (-(q * az - r * ay), -(r * ax - p * az), -(p * ay - q * ax),
+                -(vr * az - wr * ay + q * bz - r * by), -(wr * ax - ur * az + r * bx - p * bz),
+                -(ur * ay - vr * ax + p * by - q * bx))
+
+    def added_mass_coupling_in_wind(ur, vr, wr, p, q, r, wbx, wby, wbz):
+        fx, fy, fz, mx, my, mz = added_mass_coupling(ur, vr, wr, p, q, r)
         # -M_A [w x w_b; 0]: the frame term of a steady wind
         cx = q * wbz - r * wby
         cy = r * wbx - p * wbz
@@ -32,4 +34,4 @@ def make_added_mass_coupling(a11, a22, a33, a44, a55, a66, a26, a35):
         return (fx - a11 * cx, fy - a22 * cy, fz - a33 * cz,
                 mx, my - a35 * cz, mz - a26 * cy)
 
-    return added_mass_coupling
+    return added_mass_coupling, added_mass_coupling_in_wind

@@ -14,26 +14,28 @@ from __future__ import annotations
 
 import math
 
-_COS30 = math.cos(math.radians(30.0))
+_COS30_SQUARED = 0.75
 
 
 def make_drag(air_density: float, surface_m2: float, cd0: float, cd_high: float,
               side_slope: float, lift_slope: float):
     h = 0.5 * air_density * surface_m2
+    hs, hl = -h * side_slope, -h * lift_slope
     sqrt = math.sqrt
 
     def drag(ur, vr, wr, speed):
         """(Fx, Fy, Fz) for the air-relative velocity; `speed` = |v_r|."""
         if speed == 0.0:
             return 0.0, 0.0, 0.0
-        uw = sqrt(ur * ur + wr * wr)
-        cos_a = (ur if ur >= 0.0 else -ur) / uw if uw > 0.0 else 1.0
-        if cos_a >= _COS30:                           # alpha <= 30 deg
-            c2 = 2.0 * cos_a * cos_a - 1.0            # cos 2 alpha
+        uu = ur * ur
+        uw2 = uu + wr * wr
+        cos2 = uu / uw2 if uw2 > 0.0 else 1.0        # cos^2 alpha
+        if cos2 >= _COS30_SQUARED:                    # alpha <= 30 deg
+            c2 = 2.0 * cos2 - 1.0                     # cos 2 alpha
             cd = cd0 / (c2 * c2)                      # eq 2.53
         else:
-            cd = cd_high * cos_a                      # eq 2.54
-        k = h * speed                                 # q0 S_H / V
-        return -k * cd * ur, -k * side_slope * vr, -k * lift_slope * wr   # eq 2.56, 2.59, 2.61
+            cd = cd_high * sqrt(cos2)                 # eq 2.54
+        # q0 S_H C along each axis, q0 S_H / V = (rho/2) S_H V: eq 2.56, 2.59, 2.61
+        return -h * speed * cd * ur, hs * speed * vr, hl * speed * wr
 
     return drag

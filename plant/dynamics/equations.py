@@ -2,7 +2,10 @@
 
 State (13 floats): NED position of the COV (x, y, z), attitude quaternion body -> NED (q0..q3),
 body velocity (u, v, w) (inertial, in body axes), body rates (p, q, r).
-Inputs held over a step: motor thrusts t1, t2 (N) and the wind at the airship in NED (m/s).
+Inputs held over a step: motor thrusts t1, t2 (N), the wind at the airship in NED (m/s) and, for a
+wind with rotational gusts (`rotational_wind`), the air's angular velocity in NED (rad/s; Dryden's
+p_g, q_g, r_g, plant/wind/dryden.py): the fins, the hull's rotation term, the propellers and the
+residual N_r then see the body's rates relative to the air's.
 
 Everything is plain float arithmetic: numpy on 3-vectors costs microseconds a call, and this
 function runs four times a step. (M_rigid + M_A)^-1 is computed once; it splits into the
@@ -23,11 +26,13 @@ from plant.dynamics.control import make_control
 from plant.dynamics.drag import make_drag
 from plant.dynamics.fins import make_fins
 from plant.dynamics.ground import make_ground
+from plant.dynamics.hull_rotation import make_hull_rotation
 from plant.dynamics.hull_viscous import make_hull_viscous
 from plant.dynamics.kinematics import quaternion_rate, rotation_matrix
+from plant.dynamics.propellers import make_propellers
 from plant.dynamics.rigid_body import make_rigid_body
 from plant.dynamics.specialise import specialise
-from plant.dynamics.tether import make_tether
+from plant.dynamics.tether import make_attachment, make_tether
 from plant.parameters import PlantParams, derive
 
 N_STATE = 13
@@ -35,23 +40,24 @@ _LONG = (0, 2, 4)
 _LAT = (1, 3, 5)
 
 
-def make_derivative(params: PlantParams):
-    """f(state, t1, t2, wx, wy, wz, aux=None) -> state derivative (tuple of 13).
+def make_derivative(params: PlantParams, rotational_wind: bool = False):
+    """f(state, t1, t2, wx, wy, wz, gn=0, ge=0, gd=0, aux=None) -> state derivative (tuple of 13).
 
-    If `aux` is a dict it receives the tether tension, the ground's normal force and the body
-    accelerations (for the truth's specific force). derivative_closure(params), specialised.
+    (gn, ge, gd): the air's angular velocity in NED, read only if `rotational_wind`. If `aux` is a
+    dict it receives the tether tension, the ground's normal force and the body accelerations (for
+    the truth's specific force). derivative_closure(params, rotational_wind), specialised.
     """
-    return specialise(derivative_closure(params))
+    return specialise(derivative_closure(params, rotational_wind=rotational_wind))
 
 
-def derivative_closure(params: PlantParams, full=None):
+def derivative_closure(params: PlantParams, full=None, rotational_wind: bool = False):
     """make_derivative's function before specialisation: the terms as calls (the reference).
-    `full`: the derivative_with_extras(params) it is built on, if already made."""
-    full = full or derivative_with_extras(params)
+    `full`: the derivative_with_extras(params, rotational_wind) it is built on, if already made."""
+    full = full or derivative_with_extras(params, rotational_wind)
 
-    def derivative(s, t1, t2, wx, wy, wz, aux=None):
+    def derivative(s, t1, t2, wx, wy, wz, gn=0.0, ge=0.0, gd=0.0, aux=None):
         xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd, tension, normal, \
-            r11, r12, r13, r21, r22, r23, r31, r32, r33 = full(s, t1, t2, wx, wy, wz)
+            r11, r12, r13, r21, r22, r23, r31, r32, r33 = full(s, t1, t2, wx, wy, wz, gn, ge, gd)
         if aux is not None:
             aux["tether_tension_n"] = tension
             aux["ground_normal_n"] = normal
@@ -61,9 +67,10 @@ def derivative_closure(params: PlantParams, full=None):
     return derivative
 
 
-def derivative_with_extras(params: PlantParams):
-    """f(state, t1, t2, wx, wy, wz) -> the 13 of the state derivative, then the tether tension,
-    the ground's normal force and R (body -> NED) row-major: what the truth reads besides."""
+def derivative_with_extras(params: PlantParams, rotational_wind: bool = False):
+    """f(state, t1, t2, wx, wy, wz, gn, ge, gd) -> the 13 of the state derivative, then the tether
+    tension, the ground's normal force and R (body -> NED) row-major: what the truth reads besides.
+    (gn, ge, gd), the air's angular velocity in NED, is read only if `rotational_wind`."""
     a, te = params.airship, params.tether
     d = derive(a)
     mi = d.mass_total_inv
@@ -85,19 +92,27 @@ def derivative_with_extras(params: PlantParams):
     buoy = make_aerostatics(a.air_density_kg_per_m3, a.gravity_mps2, a.volume_m3)
     control = make_control(a.motor_pitch_arm_m, a.motor_yaw_arm_m)
     ma = d.added_mass
-    coupling = make_added_mass_coupling(*(float(ma[i, j]) for i, j in
+    coupling, coupling_in_wind = make_added_mass_coupling(*(float(ma[i, j]) for i, j in
                                           ((0, 0), (1, 1), (2, 2), (3, 3), (4, 4), (5, 5), (1, 5), (2, 4))))
     hull = make_hull_viscous(a.air_density_kg_per_m3, *d.hull_viscous)
-    fins = make_fins(a.air_density_kg_per_m3, d.fin_force_per_rad_m2, a.fin_radius_x_m,
-                     a.fin_distance_aft_m)
+    fins = make_fins(a.air_density_kg_per_m3, a.fin_area_m2, d.fin_force_per_rad_m2 / a.fin_area_m2,
+                     a.fin_normal_force_coefficient_90deg, a.fin_radius_x_m, a.fin_distance_aft_m)
+    hull_rot = make_hull_rotation(a.air_density_kg_per_m3, a.hull_finite_length_efficiency,
+                                  a.cross_flow_drag_coefficient, *d.hull_rotation_nodes)
+    props = make_propellers(a.air_density_kg_per_m3, d.propeller_disc_m2, a.propeller_stopped_drag_coefficient,
+                            a.propeller_zero_thrust_speed_mps, a.motor_pitch_arm_m, a.motor_yaw_arm_m)
     drag = make_drag(a.air_density_kg_per_m3, d.surface_area_m2, a.axial_drag_coefficient,
                      a.axial_drag_coefficient_high_alpha, a.side_force_slope, a.opposing_lift_slope)
     tether = make_tether(te.model, te.length_m, te.stiffness_n_per_m, te.damping_ns_per_m)
+    attachment, attachment_moment = make_attachment(*(float(c) for c in te.attachment_body_m))
+    attached_off_cov = tuple(te.attachment_body_m) != (0.0, 0.0, 0.0)
     rc = a.gondola_distance_m
     ground = make_ground(a.ground_contact, rc, a.ground_stiffness_n_per_m, a.ground_damping_ns_per_m,
                          a.ground_friction_coefficient, a.ground_friction_speed_mps)
     sw = a.aero
     use_coupling, use_hull, use_fins = sw.added_mass_coupling, sw.hull_viscous, sw.fins
+    use_hull_rotation, use_propellers = sw.hull_rotation, sw.propellers
+    rotational = bool(rotational_wind)
     if a.added_mass_velocity not in ("ground", "air"):
         raise ValueError(f"airship.added_mass_velocity: expected 'ground' or 'air', got {a.added_mass_velocity!r}")
     coupling_on_air = a.added_mass_velocity == "air"
@@ -112,7 +127,7 @@ def derivative_with_extras(params: PlantParams):
     yaw_damping = float(a.yaw_damping_nm_s_per_rad)
     sqrt = math.sqrt
 
-    def derivative_with_extras(s, t1, t2, wx, wy, wz):
+    def derivative_with_extras(s, t1, t2, wx, wy, wz, gn, ge, gd):
         x, y, z, q0, q1, q2, q3, u, v, w, p, q, r = s
         r11, r12, r13, r21, r22, r23, r31, r32, r33 = rotation_matrix(q0, q1, q2, q3)   # R, body -> NED
         xd = r11 * u + r12 * v + r13 * w
@@ -123,6 +138,12 @@ def derivative_with_extras(params: PlantParams):
         wby = r12 * wx + r22 * wy + r32 * wz
         wbz = r13 * wx + r23 * wy + r33 * wz
         ur, vr, wr = u - wbx, v - wby, w - wbz
+        if rotational:                                                     # the air's rotation, body axes
+            pr = p - (r11 * gn + r21 * ge + r31 * gd)
+            qr = q - (r12 * gn + r22 * ge + r32 * gd)
+            rr = r - (r13 * gn + r23 * ge + r33 * gd)
+        else:
+            pr, qr, rr = p, q, r
 
         fx, fy, fz, mx, my, mz = rigid(u, v, w, p, q, r, r31, r32, r33)     # eq 2.9-2.11
         bx, by, bz = buoy(r31, r32, r33)                                   # eq 2.13
@@ -132,12 +153,17 @@ def derivative_with_extras(params: PlantParams):
         cx, cm, cn = control(t1, t2)                                       # eq 2.12
         fx += cx
         my += cm
-        mz += cn - yaw_damping * r                                         # N_r (airship.py)
+        mz += cn - yaw_damping * rr                                        # N_r (airship.py)
+        if use_propellers:                                                 # propellers.py
+            ex, em, en = props(t1, t2, ur, qr, rr)
+            fx += ex
+            my += em
+            mz += en
         if use_coupling:                                                   # eq 2.15
             if coupling_on_air:
-                ax, ay, az, ak, am, an = coupling(ur, vr, wr, p, q, r, wbx, wby, wbz)
+                ax, ay, az, ak, am, an = coupling_in_wind(ur, vr, wr, p, q, r, wbx, wby, wbz)
             else:
-                ax, ay, az, ak, am, an = coupling(u, v, w, p, q, r, 0.0, 0.0, 0.0)
+                ax, ay, az, ak, am, an = coupling(u, v, w, p, q, r)
             fx += ax
             fy += ay
             fz += az
@@ -151,8 +177,14 @@ def derivative_with_extras(params: PlantParams):
             fz += hz
             my += hm
             mz += hn
+        if use_hull_rotation:                                              # hull_rotation.py
+            hy, hz, hm, hn = hull_rot(vr, wr, qr, rr)
+            fy += hy
+            fz += hz
+            my += hm
+            mz += hn
         if use_fins:                                                       # eq 2.41-2.52
-            ey, ez, ek, em, en = fins(ur, vr, wr, p, q, r)
+            ey, ez, ek, em, en = fins(ur, vr, wr, pr, qr, rr)
             fy += ey
             fz += ez
             mx += ek
@@ -180,12 +212,24 @@ def derivative_with_extras(params: PlantParams):
             nfy = r21 * fx + r22 * fy + r23 * fz
             nfz = r31 * fx + r32 * fy + r33 * fz
             tnx, tny, tnz, tension = tether(x, y, z, xd, yd, zd, nfx, nfy, nfz)
+        elif attached_off_cov:                                             # at r_a, with its moment
+            ax_, ay_, az_, axd, ayd, azd = attachment(x, y, z, xd, yd, zd, p, q, r,
+                                                      r11, r12, r13, r21, r22, r23, r31, r32, r33)
+            tnx, tny, tnz, tension = tether(ax_, ay_, az_, axd, ayd, azd, 0.0, 0.0, 0.0)
         else:
             tnx, tny, tnz, tension = tether(x, y, z, xd, yd, zd, 0.0, 0.0, 0.0)
         if tension != 0.0:
-            fx += r11 * tnx + r21 * tny + r31 * tnz
-            fy += r12 * tnx + r22 * tny + r32 * tnz
-            fz += r13 * tnx + r23 * tny + r33 * tnz
+            tbx = r11 * tnx + r21 * tny + r31 * tnz
+            tby = r12 * tnx + r22 * tny + r32 * tnz
+            tbz = r13 * tnx + r23 * tny + r33 * tnz
+            fx += tbx
+            fy += tby
+            fz += tbz
+            if attached_off_cov:
+                tk, tm, tn = attachment_moment(tbx, tby, tbz)
+                mx += tk
+                my += tm
+                mz += tn
 
         # eq 2.1: V_dot = (M_rigid + M_A)^-1 tau
         ud = l00 * fx + l01 * fz + l02 * my

@@ -13,12 +13,13 @@ from __future__ import annotations
 
 def make_hull_viscous(air_density: float, c_lift: float, c_cross: float, m_lift: float, m_cross: float):
     h = 0.5 * air_density
+    fl, fc, ml, mc = h * 2.0 * c_lift, h * c_cross, h * 2.0 * m_lift, h * m_cross
 
     def hull_viscous(ur, vr, wr, n):
         """(Fy, Fz, My, Mz) for air-relative body velocity (ur, vr, wr), n = |(vr, wr)|."""
         au = ur if ur >= 0.0 else -ur
-        kf = h * (2.0 * c_lift * au + c_cross * n)
-        km = h * (2.0 * m_lift * au + m_cross * n)
+        kf = fl * au + fc * n                       # (rho/2)(2 c_lift |u_r| + c_cross n)
+        km = ml * au + mc * n
         return -kf * vr, -kf * wr, -km * wr, km * vr
 
     return hull_viscous

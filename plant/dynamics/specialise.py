@@ -75,6 +75,7 @@ def _module(fn):
     while True:
         n = sum(1 for _ in ast.walk(fdef))
         fdef.body = _forward(fdef.body)
+        _propagate_copies(fdef)
         if sum(1 for _ in ast.walk(fdef)) == n:
             break
     return _locate(ast.Module(body=[fdef], type_ignores=[])), s.globals
@@ -458,6 +459,50 @@ def _locate(tree):
             elif isinstance(v, ast.AST):
                 stack.append(v)
     return tree
+
+
+# --- copies ---
+def _propagate_copies(fdef) -> None:
+    """Drop each `x = y` (y a name) where x is assigned nowhere else and y is a parameter never
+    assigned or a name assigned once: y then holds the same value wherever x is read (the one
+    store of y comes before the copy, which reads it), so the reads of x read y. A copy is no
+    operation on a float: the values are the same objects."""
+    params = {a.arg for a in fdef.args.args}
+    stores: dict[str, int] = {}
+    for n in ast.walk(fdef):
+        if isinstance(n, ast.Name) and not isinstance(n.ctx, ast.Load):
+            stores[n.id] = stores.get(n.id, 0) + 1
+    copies = {}
+    for n in ast.walk(fdef):
+        if isinstance(n, ast.Assign) and isinstance(n.targets[0], ast.Name) and isinstance(n.value, ast.Name):
+            x, y = n.targets[0].id, n.value.id
+            if x != y and x not in params and stores.get(x) == 1 and \
+                    (stores.get(y, 0) == (0 if y in params else 1)):
+                copies[x] = y
+    if not copies:
+        return
+
+    def root(x):
+        while x in copies:
+            x = copies[x]
+        return x
+
+    for n in ast.walk(fdef):
+        if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load) and n.id in copies:
+            n.id = root(n.id)
+
+    def prune(stmts):
+        out = []
+        for st in stmts:
+            if isinstance(st, ast.Assign) and isinstance(st.targets[0], ast.Name) and st.targets[0].id in copies:
+                continue
+            if isinstance(st, ast.If):
+                st.body = prune(st.body) or [ast.Pass()]
+                st.orelse = prune(st.orelse)
+            out.append(st)
+        return out
+
+    fdef.body = prune(fdef.body)
 
 
 # --- single-use temporaries ---

@@ -22,6 +22,11 @@ class AeroSwitches:
     axial_drag: bool = True            # eq 2.53-2.57
     side_force: bool = True            # eq 2.58-2.60
     opposing_lift: bool = True         # eq 2.61-2.63
+    # not in the thesis (docs/plant.md, "Where the yaw damping comes from"):
+    hull_rotation: bool = True         # the hull's cross flow from its own rotation, along its length
+    # the propellers' drag and the thrust's fall with inflow: off by default, under 0.5 % of table
+    # 5.1's and fig 2.8's damping for 7 % of the plant's time (docs/plant.md)
+    propellers: bool = False
 
 
 @dataclass(frozen=True)
@@ -81,6 +86,11 @@ class AirshipParams:
     # --- fins, section 2.3.4 ---
     fin_area_m2: float = 0.32                     # S_F, one fin
     fin_pressure_slope_per_deg: float = 0.05      # Delta C_p_alpha (eq 2.44)
+    # The normal-force coefficient of a fin broadside to the flow (angle of attack 90 deg, as in a
+    # spin in still air). Not in the thesis, whose linear slope would give 2.86 x pi/2 = 4.5 there:
+    # a flat plate of small aspect ratio normal to the flow has about 1.2 (Hoerner, Fluid-Dynamic
+    # Drag, 1965, chapter 3). An estimate from the literature; docs/plant.md deviation 5.
+    fin_normal_force_coefficient_90deg: float = 1.2
 
     # --- drag, side force, lift, sections 2.3.5-2.3.7 ---
     axial_drag_coefficient: float = 0.05          # eq 2.53 at alpha = 0
@@ -88,14 +98,33 @@ class AirshipParams:
     side_force_slope: float = 1.2                 # eq 2.60
     opposing_lift_slope: float = 1.0              # eq 2.63
 
-    # --- yaw damping the chapter 2 terms leave out (not in the thesis's model) ---
-    # A linear yaw moment -N_r r. In a pure rotation the hull's cross-flow terms (eq 2.29-2.40,
-    # taken at the COV) see no flow and only the fins' quadratic force damps the spin, so a
-    # 1.8 Nm pulse of 6 s leaves the model coasting through 126 deg by 60 s (163 by 120 s, and
-    # on) where the real airship turned 34 (table 5.1; docs/plant.md, deviation 13). 0 keeps
-    # chapter 2's model; the closed-loop scenarios use the value fitted to table 5.1
-    # (docs/closed-loop.md).
-    yaw_damping_nm_s_per_rad: float = 0.0
+    # --- the hull's profile, for its cross flow in rotation (not in the thesis) ---
+    # Diameters at stations every 0.25 m from the nose: the thesis gives only L, D, V_H, the COV
+    # 3.5 m from the nose and the three stations of eq 2.34 (6.5, 7.0, 7.5 m: 1.065, 0.765, 0.3 m),
+    # kept exactly; the rest is an elliptic nose to the maximum diameter at 2.92 m and a tail
+    # D (1 - s^2.98)^1.3, fitted to them: 14.11 m^3 and the centroid 3.52 m from the nose
+    # (tested within 0.5 % and 5 cm). An estimate, docs/plant.md "Where the yaw damping comes from".
+    hull_profile_from_nose_m: tuple[float, ...] = tuple(0.25 * i for i in range(33))
+    hull_profile_diameter_m: tuple[float, ...] = (
+        0.0, 0.769, 1.063, 1.271, 1.432, 1.559, 1.66, 1.741, 1.803, 1.849, 1.88, 1.897, 1.9, 1.899,
+        1.896, 1.889, 1.876, 1.855, 1.824, 1.783, 1.729, 1.662, 1.579, 1.48, 1.364, 1.231, 1.065,
+        0.913, 0.765, 0.538, 0.3, 0.147, 0.0)
+
+    # --- the propellers (not in the thesis: eq 2.12 takes the thrust as commanded) ---
+    # Estimates for a small fixed-pitch propeller of the 2.1 N class: its disc, the drag of a
+    # stopped or windmilling one on that disc, and the airspeed at which a propeller at full thrust
+    # gives none (the thrust falls linearly with the inflow to it). docs/plant.md.
+    propeller_diameter_m: float = 0.25
+    propeller_stopped_drag_coefficient: float = 0.1
+    propeller_zero_thrust_speed_mps: float = 12.0
+
+    # --- the residual yaw damping (not in the thesis's model) ---
+    # A linear yaw moment -N_r (r - r_g) (r_g: the air's yaw rate, Dryden's rotational gust) for
+    # what the physical terms leave: the fins, the hull's cross flow in rotation and the propellers
+    # explain about a quarter of table 5.1's three pulses. The value is fitted to the pulses through
+    # the motors' lag (docs/plant.md, "Where the yaw damping comes from": the evidence, and the
+    # share of the total it is). An empirical parameter; 0 leaves only the physical terms.
+    yaw_damping_nm_s_per_rad: float = 14.0
 
     aero: AeroSwitches = field(default_factory=AeroSwitches)
     # Which velocity the added-mass coupling (eq 2.15, tau_M) uses:
@@ -132,6 +161,16 @@ class AirshipParams:
                 "expected 'integrals' or 'printed'", self.hull_viscous_source)
         require("added_mass_velocity", self.added_mass_velocity in ("ground", "air"),
                 "expected 'ground' or 'air'", self.added_mass_velocity)
+        for name in ("hull_profile_from_nose_m", "hull_profile_diameter_m"):
+            require(name, len(getattr(self, name)) >= 2, "needs at least 2 values", getattr(self, name))
+            for i, v in enumerate(getattr(self, name)):
+                require(f"{name}[{i}]", finite(f"{name}[{i}]", v) >= 0, "must be >= 0", v)
+        require("hull_profile_diameter_m", len(self.hull_profile_diameter_m) == len(self.hull_profile_from_nose_m),
+                f"needs {len(self.hull_profile_from_nose_m)} values like hull_profile_from_nose_m",
+                self.hull_profile_diameter_m)
+        st = self.hull_profile_from_nose_m
+        require("hull_profile_from_nose_m", all(a < b for a, b in zip(st, st[1:])) and st[-1] <= self.length_m,
+                "must increase along the hull, within [0, length_m]", st)
         n = len(self.hull_station_from_nose_m)
         for name in ("hull_station_area_loss_m2", "hull_station_diameter_m"):
             require(name, len(getattr(self, name)) == n, f"needs {n} values like hull_station_from_nose_m",
@@ -159,6 +198,7 @@ _POSITIVE = (
     "hull_mass_kg", "fins_mass_kg", "gondola_mass_kg", "volume_m3", "length_m", "diameter_m",
     "air_density_kg_per_m3", "gravity_mps2", "fin_semi_span_m", "hull_station_spacing_m",
     "ground_stiffness_n_per_m", "ground_friction_speed_mps", "fin_end_aft_m",
+    "propeller_zero_thrust_speed_mps",
 )
 _NON_NEGATIVE = (
     "tether_mass_kg", "ballast_kg", "hull_radius_x_m", "hull_radius_yz_m", "gondola_distance_m",
@@ -167,5 +207,6 @@ _NON_NEGATIVE = (
     "hull_finite_length_efficiency", "cross_flow_drag_coefficient", "fin_area_m2",
     "fin_pressure_slope_per_deg", "axial_drag_coefficient", "axial_drag_coefficient_high_alpha",
     "side_force_slope", "opposing_lift_slope", "ground_damping_ns_per_m", "ground_friction_coefficient",
-    "yaw_damping_nm_s_per_rad",
+    "yaw_damping_nm_s_per_rad", "fin_normal_force_coefficient_90deg", "propeller_diameter_m",
+    "propeller_stopped_drag_coefficient",
 )

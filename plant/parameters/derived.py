@@ -34,6 +34,12 @@ class Derived:
     surface_area_m2: float            # S_H = V_H^(2/3), eq 2.57
     fin_force_per_rad_m2: float       # S_F Delta C_p_alpha (180/pi), eq 2.44 without q0
     hull_viscous: tuple[float, float, float, float]   # c_lift, c_cross (m^2), m_lift, m_cross (m^3)
+    hull_volume_from_profile_m3: float   # the profile's own volume and centroid (from the nose):
+    hull_centroid_from_nose_m: float     # checks of the profile against V_H and epsilon_m
+    hull_rotation_moments: tuple[float, float, float, float]  # int 2R x^2 dx, int 2R |x|^3 dx (m^3, m^4),
+                                                              # fore then aft of the COV
+    hull_rotation_nodes: tuple[float, float, float, float]    # x_fore, w_fore, x_aft, w_aft (m, m^2)
+    propeller_disc_m2: float             # one propeller's disc, pi D^2 / 4
 
 
 def _hull_viscous(p: AirshipParams, k1: float, k2: float) -> tuple[float, float, float, float]:
@@ -54,6 +60,38 @@ def _hull_viscous(p: AirshipParams, k1: float, k2: float) -> tuple[float, float,
     m_cross = eta_c * sum(d * dx * (x - p.nose_to_cov_m) for d, x in
                           zip(p.hull_station_diameter_m, p.hull_station_from_nose_m))
     return c_lift, c_cross, m_lift, m_cross
+
+
+def _hull_rotation(p: AirshipParams):
+    """The hull's profile integrals for its cross flow in rotation (hull_rotation.py).
+
+    With 2R(x) the profile's diameter at x from the COV (forward positive; piecewise linear between
+    the stations), per side of the COV: A2 = int 2R x^2 dx and A3 = int 2R |x|^3 dx. One node per
+    side at |x| = A3 / A2 with the weight A2 / x^2 reproduces both, and so the cross-flow moment
+    exactly in pure rotation (A3) and when the sideslip dominates (A2, and A3 again): see
+    hull_rotation.py. Also the profile's volume and centroid, to check it against V_H and epsilon_m.
+    """
+    st = np.asarray(p.hull_profile_from_nose_m, dtype=float)
+    d = np.asarray(p.hull_profile_diameter_m, dtype=float)
+    e = np.linspace(st[0], st[-1], 20001)
+    two_r = np.interp(e, st, d)
+    x = p.nose_to_cov_m - e                              # body x: forward of the COV positive
+    volume = float(np.trapezoid(np.pi * two_r ** 2 / 4.0, e))
+    centroid = float(np.trapezoid(np.pi * two_r ** 2 / 4.0 * e, e)) / volume if volume > 0 else 0.0
+    moments, nodes = [], []
+    for side in (x >= 0.0, x <= 0.0):
+        xs, cs = x[side], two_r[side]
+        order = np.argsort(xs)
+        xs, cs = xs[order], cs[order]
+        a2 = float(np.trapezoid(cs * xs ** 2, xs))
+        a3 = float(np.trapezoid(cs * np.abs(xs) ** 3, xs))
+        moments += [a2, a3]
+        if a2 > 0.0:
+            xn = a3 / a2 * (1.0 if xs[-1] > 0.0 else -1.0)
+            nodes += [xn, a2 / (xn * xn)]
+        else:
+            nodes += [0.0, 0.0]
+    return volume, centroid, tuple(moments), tuple(nodes)
 
 
 def derive(p: AirshipParams) -> Derived:
@@ -114,6 +152,7 @@ def derive(p: AirshipParams) -> Derived:
     buoyancy = rho * g * V
     weight = m * g
     c = _hull_viscous(p, k1, k2)
+    hull_volume, hull_centroid, rot_moments, rot_nodes = _hull_rotation(p)
     return Derived(
         mass_kg=m, gas_mass_kg=gas_mass, com_below_cov_m=zg, inertia_kgm2=(jxx, jyy, jzz),
         mass_rigid=mr, inertia_factors=(k1, k2, kp), added_mass_hull=mah, added_mass_fins=maf,
@@ -123,4 +162,7 @@ def derive(p: AirshipParams) -> Derived:
         surface_area_m2=V ** (2.0 / 3.0),                                         # eq 2.57
         fin_force_per_rad_m2=p.fin_area_m2 * p.fin_pressure_slope_per_deg * 180.0 / math.pi,  # eq 2.44
         hull_viscous=c,
+        hull_volume_from_profile_m3=hull_volume, hull_centroid_from_nose_m=hull_centroid,
+        hull_rotation_moments=rot_moments, hull_rotation_nodes=rot_nodes,
+        propeller_disc_m2=math.pi * p.propeller_diameter_m ** 2 / 4.0,
     )

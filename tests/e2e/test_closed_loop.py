@@ -37,9 +37,10 @@ def test_heading_step_50_ts_0_5_reaches_the_reference_in_about_20_s(step_50):
     overshoot = -min(e for _, e in err)
     assert 3.0 <= overshoot <= 10.0, overshoot
     # the lag network has no integrator: the last degree or two sit in the ESCs' dead band
-    # (the ground station zeroes commands under 5 %); measured 1.4..1.6 deg from 50 s on
+    # (the ground station zeroes commands under 5 %); measured up to 3.2 deg from 50 s on (1.6
+    # before issue 14's yaw damping: the fins' and the hull's terms stop the last degrees sooner)
     late = within(err, 50.0, 70.0)
-    assert max(abs(e) for e in late) < 3.0
+    assert max(abs(e) for e in late) < 4.0
 
 
 def test_heading_step_50_the_thrust_pair_is_opposite_and_the_reverse_motor_works_harder(step_50):
@@ -65,8 +66,9 @@ def test_heading_step_120_ts_1_0_saturates_and_settles_in_about_40_s(step_120):
     assert len(limited) >= 5 and all(abs(c["u1_nm"]) == pytest.approx(1.8) for c in limited)
     overshoot = -min(e for _, e in err)
     assert overshoot <= 10.0, overshoot        # measured 6.6 deg
-    # the integrator takes the dead band's offset away: within 2 deg from 80 s (measured 1.9)
-    assert max(abs(e) for e in within(err, 80.0, 100.0)) < 2.5
+    # the integrator takes the dead band's offset away: within 3.5 deg from 80 s (measured 2.8;
+    # 1.9 before issue 14's yaw damping)
+    assert max(abs(e) for e in within(err, 80.0, 100.0)) < 3.5
 
 
 def test_position_step_of_1_m_on_5_m_reaches_the_point_with_the_heading_held():
@@ -113,9 +115,9 @@ def test_varied_wind_keeps_heading_and_position_near_the_constant_wind_figures()
     f = fly("thesis-varied-wind", 200.0)
     err = [e for _, e in f.heading_minus_wind()]
     # the direction's 30 s steps (up to 20 deg) are followed through the vane's 2 s filter and
-    # the loop: measured rms 2.2 deg, max 12 deg
+    # the loop: measured max 21 deg (12 before issue 14's yaw damping)
     assert math.sqrt(sum(e * e for e in err) / len(err)) < 5.0
-    assert max(map(abs, err)) < 20.0
+    assert max(map(abs, err)) < 25.0
     dist = [d for _, d in f.distance_from_reference()]
     # measured rms 1.6 m, max 3.2 m on the 20 m tether (the constant wind's max: 1.4 m)
     assert math.sqrt(sum(d * d for d in dist) / len(dist)) < 2.5

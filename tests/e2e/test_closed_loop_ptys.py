@@ -21,7 +21,6 @@ seed = 21
 
 [airship]
 ballast_kg = 3.7
-yaw_damping_nm_s_per_rad = 15.0
 
 [tether]
 length_m = 5.0

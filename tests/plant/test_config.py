@@ -155,10 +155,10 @@ def test_cli_needs_finite_positive_duration_step_and_rate(flag, value, tmp_path,
     assert capsys.readouterr().err == f"error: {flag}: must be a finite number > 0, got {float(value):g}\n"
 
 
-@pytest.mark.parametrize("args, t_s", [(["--scenario", "thesis-sim2-4", "--step", "1", "--rate", "1"], 14.0),
-                                       (["--scenario", "thesis-sim1", "--set", "airship.ballast_kg=1e6"], 4.5)])
+@pytest.mark.parametrize("args, t_s", [(["--scenario", "thesis-sim2-4", "--step", "1", "--rate", "1"], 7.0),
+                                       (["--scenario", "thesis-sim1", "--set", "airship.ballast_kg=1e6"], 4.4)])
 def test_a_diverging_run_says_so_in_one_line_and_writes_no_unphysical_row(args, t_s, tmp_path, capsys):
-    # RK4 at 1 s is far past the tether's stability limit (~0.5 s); a 1e6 kg ballast sinks
+    # RK4 at 1 s is far past the tether's stability limit (~0.45 s); a 1e6 kg ballast sinks
     # into the ground spring faster than a 50 ms step can follow. Both used to write rows of
     # 1e72 and end in a FloatingPointError traceback.
     from plant.__main__ import main

@@ -27,8 +27,9 @@ def test_energy_is_conserved_without_dissipation(coupling):
     # Added-mass coupling (eq 2.15) and the rigid-body terms (eq 2.9) do no work, so with them on
     # energy must still be conserved.
     aero = AeroSwitches(added_mass_coupling=coupling, hull_viscous=False, fins=False,
-                        axial_drag=False, side_force=False, opposing_lift=False)
-    params = PlantParams(airship=AirshipParams(aero=aero, ground_contact=False),
+                        axial_drag=False, side_force=False, opposing_lift=False, hull_rotation=False,
+                        propellers=False)
+    params = PlantParams(airship=AirshipParams(aero=aero, ground_contact=False, yaw_damping_nm_s_per_rad=0.0),
                          tether=TetherParams(length_m=20.0, damping_ns_per_m=0.0))
     # swinging, rolling, pitching and yawing on a nearly taut tether, 6 cm past its length
     d = np.array([3.0, -2.0, -19.9])

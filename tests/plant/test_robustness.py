@@ -10,7 +10,7 @@ def test_an_hour_of_gusty_dryden_wind_stays_finite_and_the_tether_within_bounds(
     assert np.all(np.isfinite(rows))
     eta = np.linalg.norm(rows[:, 1:4], axis=1)
     stretch = eta - 20.0
-    # 1000 N/m: measured max tension 47 N (net lift 22 N + drag + gust loads), stretch 4.7 cm;
+    # 1000 N/m: measured max tension 49.8 N (net lift 22 N + drag + gust loads), stretch 4.9 cm;
     # bounds at about 2x: 0.1 m and 100 N. A runaway would be metres.
     assert stretch.max() < 0.1
     assert rows[:, 13].max() < 100.0

@@ -43,3 +43,33 @@ def test_thesis_tether_model_stays_on_its_sphere_in_a_head_wind():
     assert np.all(np.isfinite(eta))
     assert eta.min() > 19.9 and eta.max() < 20.1
     assert p.truth().position_ned_m[0] < -0.5                                  # blown downwind
+
+
+def test_a_tether_at_the_gondola_holds_the_gondola_over_the_anchor_and_pulls_there():
+    # a single line to the gondola (attachment (0, 0, r_gc)): at rest the COV sits r_gc above the
+    # tether's end; in a steady head wind the tether leans and its forward pull, 1 m below the COV,
+    # pitches the nose up (the moment r_a x F, as the motors' thrust below the COV does, eq 2.12);
+    # at the COV (eq 2.71) it has no moment
+    from plant import AirshipParams
+    air = AirshipParams(ballast_kg=2.25)
+    at_gondola = PlantParams(air, TetherParams(attachment_body_m=(0.0, 0.0, 1.0)))
+    p = Plant(at_gondola, ConstantWind(0.0), InitialState(), step_s=0.02)
+    x, y, z = p.state[:3]
+    assert (x, y) == (0.0, 0.0) and z == pytest.approx(-(20.0 + 22.07 / 1000.0) - 1.0, abs=1e-3)
+    p.advance_to(20.0)
+    assert p.truth().tether_tension_n == pytest.approx(22.07, rel=1e-3)     # still the net lift
+    pitch = {}
+    for label, params in (("cov", PlantParams(air, TetherParams())), ("gondola", at_gondola)):
+        p = Plant(params, ConstantWind(4.0, 0.0), InitialState(), step_s=0.05)
+        p.advance_to(400.0)
+        pitch[label] = math.degrees(p.truth().pitch_rad)
+    # the pull's forward part (the drag, 2.9 N at 4 m/s) 1 m below the COV against the pendulum
+    # (m g z_g = 135 N m/rad and the tether's own 22 N at 1 m): about a degree; measured 0.0 and
+    # +0.58 deg
+    assert abs(pitch["cov"]) < 0.01 and 0.3 < pitch["gondola"] < 1.2
+
+
+def test_the_attachment_point_is_rejected_with_the_thesis_tether_model():
+    from plant.parameters.checks import ParameterError
+    with pytest.raises(ParameterError, match=r"^attachment_body_m: must be \[0, 0, 0\] unless model is"):
+        TetherParams(model="thesis", attachment_body_m=(0.0, 0.0, 1.0))

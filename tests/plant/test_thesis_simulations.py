@@ -22,9 +22,10 @@ def test_simulation_1_lifts_off_and_weather_cocks_into_the_wind():
     t = rows[:, T]
     early = np.abs(err[(t > 20) & (t < 120)])
     late = err[t > 500]
-    # Nose into the wind on average within 3 deg (measured -0.4), and the yaw swing decays: the
+    # Nose into the wind on average within 3 deg (measured 0.3), and the yaw swing decays: the
     # largest error in the last 100 s is under 25 % of the largest between 20 and 120 s
-    # (measured 6 deg against 52 deg, 12 %): a slow, lightly damped weather-cocking.
+    # (measured 3.8 deg against 49 deg, 8 %): the weather-cocking swing decays (fig 2.8;
+    # tests/plant/test_yaw_damping.py has its settling and who damps it).
     assert abs(np.mean(late)) < 3.0
     assert np.max(np.abs(late)) < 0.25 * np.max(early)
 
@@ -87,29 +88,6 @@ def test_simulation_3_yaw_moment_turns_the_nose_clockwise_at_a_steady_rate():
     yaw = np.unwrap(np.radians(rows[:, YAW]))
     assert yaw[-1] > 2 * math.pi                                  # clockwise, more than a turn
     r = rows[:, 12]
-    # quadratic fin damping: the rate levels off (over the last 20 s it varies by 2.3 %, a slow
-    # coupling with the swing on the tether; 5 % bound)
+    # the rate levels off at 0.088 rad/s, 5 deg/s (N_r and the quadratic fin and hull terms; over
+    # the last 20 s it varies by 0.01 %; 5 % bound)
     assert np.ptp(r[-200:]) < 0.05 * r[-1]
-
-
-def test_a_yaw_pulse_coasts_on_without_yaw_damping_as_docs_say():
-    # docs/plant.md deviation 13 (and AirshipParams.yaw_damping_nm_s_per_rad): a 1.8 Nm pulse of
-    # 6 s, straight to the plant in still air, turns it 18 deg during the pulse, 126 deg by 60 s and
-    # 163 by 120 s (measured; table 5.1's airship turned 34). 3 deg bounds: the docs quote them to
-    # the degree, and the two figures that differed (130 and 160 deg) are each 4 or more away.
-    from plant.simulate import prepare
-    p = prepare("thesis-sim3-yaw").plant
-    p.set_yaw_moment(1.8)
-    turned, prev, at = 0.0, p.truth().heading_deg, {}
-    for k in range(1, 2401):
-        if k == 121:
-            p.set_thrust(0.0, 0.0)                   # the pulse ends at 6 s
-        p.advance_to(k * 0.05)
-        h = p.truth().heading_deg
-        turned += (h - prev + 180.0) % 360.0 - 180.0
-        prev = h
-        if k in (120, 1200, 2400):
-            at[k // 20] = turned
-    assert at[6] == pytest.approx(18.4, abs=3.0)
-    assert at[60] == pytest.approx(126.0, abs=3.0)
-    assert at[120] == pytest.approx(162.8, abs=3.0)
