@@ -37,11 +37,17 @@ class Flight:
         return [(r[0], math.hypot(r[1], r[2])) for r in self.rows]
 
 
-def fly(name: str, duration_s: float, overrides=(), seed=None) -> Flight:
+def fly(name: str, duration_s: float | None, overrides=(), seed=None, on_packet=None, edit=None) -> Flight:
+    """The scenario flown (duration_s None: its own). `on_packet(port, packet, t_s)`: a listener on
+    the ground station's packets; `edit(scenario)`: changes the loaded scenario before the flight."""
     scenario = load_scenario(name, list(overrides), duration_s=duration_s, seed=seed)
+    if edit is not None:
+        edit(scenario)
     buffer = io.BytesIO()
     log = LogWriter(buffer)
     peer = GroundStationPeer(scenario, log=log)
+    if on_packet is not None:
+        peer.add_packet_listener(on_packet)
     bench = Bench(scenario, peer=peer)
     truth = TruthRecord(bench.errors.references)
     bench.lockstep.recorders.append(truth.record)
