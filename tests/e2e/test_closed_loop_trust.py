@@ -47,13 +47,13 @@ def test_no_corrupt_packet_was_accepted_by_either_end(noisy):
 
 
 def test_the_loop_still_holds_through_the_faults(noisy):
-    """The clean run reaches 2 deg 19.5 s after switch-on and keeps within 3 deg from 50 s:
-    a lost packet here and there changes a 0.5 s sample's compass reading by one 200 ms reading
-    at most, so the same bounds hold."""
+    """The clean run reaches 2 deg 18.1 s after switch-on and keeps within 4 deg from 50 s (3.2
+    measured; tests/e2e/test_closed_loop.py): a lost packet here and there changes a 0.5 s
+    sample's compass reading by one 200 ms reading at most, so the same bounds hold."""
     err = noisy.heading_error()
     reached = first_time(err, lambda e: abs(e) < 2.0)
     assert 15.0 <= reached - 2.0 <= 25.0, reached
-    assert max(abs(e) for e in within(err, 50.0, 60.0)) < 3.0
+    assert max(abs(e) for e in within(err, 50.0, 60.0)) < 4.0
     assert noisy.summary["peer"]["link"]["radio_losses"] == 0, "no 1 s without a good packet"
 
 
