@@ -13,18 +13,18 @@ bit for bit, as the ground station's CSV export does.
 `TruthRecord(references, path=FILE)` streams each row to FILE as it is sampled and keeps none
 (what `airship-emu run` does: memory flat in the flight's length); `close()` ends the file.
 Without a path the rows are kept in `rows` (in-process tests of short flights).
-`read_truth_columns(FILE)` reads such a file back, column by column, for the plot.
+`read_truth_rows(FILE)` reads such a file back, row by row, for the plot.
 """
 from __future__ import annotations
 
 import csv
 import math
 import os
-from array import array
+from collections.abc import Iterator
 
 from groundstation.flightlog.partial_file import finish_partial, partial_path
 
-__all__ = ["TruthRecord", "TRUTH_HEADER", "read_truth_columns"]
+__all__ = ["TruthRecord", "TRUTH_HEADER", "read_truth_rows"]
 
 TRUTH_HEADER = ("t [s]", "north [m]", "east [m]", "down [m]", "heading [deg]", "heading_ref [deg]",
                 "ref_north [m]", "ref_east [m]", "wind_from [deg]", "wind_speed [m/s]",
@@ -90,18 +90,15 @@ class TruthRecord:
         return finish_partial(path)
 
 
-def read_truth_columns(path: str | os.PathLike) -> list[array]:
-    """truth.csv's columns (TRUTH_HEADER order) as float arrays, an empty cell as NaN: one
-    pass, 8 bytes a value (repr'd floats read back bit for bit)."""
-    cols = [array("d") for _ in TRUTH_HEADER]
+def read_truth_rows(path: str | os.PathLike) -> Iterator[tuple[float, ...]]:
+    """truth.csv's rows (TRUTH_HEADER order) as float tuples, an empty cell as NaN, one at a
+    time (repr'd floats read back bit for bit). ValueError (before the first row) if the file
+    is not a truth.csv."""
     nan = math.nan
     with open(path, newline="", encoding="utf-8") as f:
         reader = csv.reader(f)
         header = next(reader, None)
         if header is None or tuple(header) != TRUTH_HEADER:
             raise ValueError(f"{os.fspath(path)}: not a truth.csv (header {header!r})")
-        appends = [c.append for c in cols]
         for row in reader:
-            for put, cell in zip(appends, row):
-                put(float(cell) if cell else nan)
-    return cols
+            yield tuple(float(cell) if cell else nan for cell in row)

@@ -10,6 +10,12 @@ the same replay as the CSV export, so the two always agree. One file per graph:
 A graph whose data the log does not hold (no GPS packets, say) is still drawn, empty, with a
 note saying so, so that the set of files is always the same. A file that is not a flight log at
 all raises `NotAFlightLog` before anything is written.
+
+Each line is drawn from a bounded min/max envelope of its series (`flightlog/envelope.py`): every
+sample while a series has at most 16 384 (5.4 min of the 50 Hz IMU, 27 min of 10 Hz GPS), so a
+short flight's graphs are exactly as before; past that at most 4096 time buckets a line, each
+keeping its first, last, minimum and maximum sample, at least two buckets a pixel column. The
+memory the graphs take no longer grows with the flight.
 """
 from __future__ import annotations
 
@@ -25,6 +31,7 @@ matplotlib.use("Agg")  # files only: no display is needed or wanted
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
 from groundstation.core.snapshot import estimated_thrust_n  # noqa: E402
+from groundstation.flightlog.envelope import Envelope  # noqa: E402
 from groundstation.flightlog.partial_file import finish_partial, partial_path  # noqa: E402
 from groundstation.flightlog.replay import FlightData, LogReplay  # noqa: E402
 
@@ -38,7 +45,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     """Draw every graph into out_dir; returns the paths written, in PLOT_NAMES order.
 
     One streaming pass over the log (`data`: a LogReplay or a FlightData already read; default
-    LogReplay(log_path)) keeps only the values drawn, as float columns (8 bytes a value), not
+    LogReplay(log_path)) keeps only the values drawn, in bounded envelopes (module text), not
     the packets. NotAFlightLog if log_path is not a flight log (nothing written).
     """
     source = data if data is not None else LogReplay(log_path)
@@ -49,7 +56,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     paths = []
 
     def series(rows, attr):
-        return rows["t_s"], rows[attr]
+        return rows.line(attr)
 
     def save(name: str, fig) -> None:
         path = os.path.join(os.fspath(out_dir), f"{name}.png")
@@ -81,8 +88,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(*series(imu, "compass_deg"), label="heading (compass)", linewidth=1)
     if control:
-        ax.step(control["t_s"], control["heading_ref_deg"], where="post", label="reference",
-                linewidth=1)
+        ax.step(*control.line("heading_ref_deg"), where="post", label="reference", linewidth=1)
     _finish(ax, "Heading", "deg", imu, "IMU packets")
     save("heading", fig)
 
@@ -97,9 +103,10 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
           [("pitch_deg", "pitch"), ("roll_deg", "roll")], "IMU packets")
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    t_m = motors["t_s"]
     for i, label in ((1, "motor 1 (port)"), (2, "motor 2 (starboard)")):
-        permille = motors[f"motor{i}_permille"]
+        # the envelope of the commands is the envelope of both drawings: v / 10 and the
+        # thrust (estimated_thrust_n) are non-decreasing in v, so its extremes stay extremes
+        t_m, permille = motors.line(f"motor{i}_permille")
         ax1.step(t_m, array("d", (v / 10.0 for v in permille)), where="post",
                  label=f"{label} commanded", linewidth=1)
         ax2.step(t_m, array("d", (estimated_thrust_n(int(v), mixer) for v in permille)),
@@ -113,9 +120,9 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
 
     fig, ax = plt.subplots(figsize=(6, 6))
     if cam_valid:
-        ax.plot(cam_valid["x_m"], cam_valid["y_m"], linewidth=1, label="camera (x, y)")
+        ax.plot(*cam_valid.track(), linewidth=1, label="camera (x, y)")
     if gps:
-        ax.plot(gps["north_m"], gps["east_m"], linewidth=1, label="GPS (north, east)")
+        ax.plot(*gps.track(), linewidth=1, label="GPS (north, east)")
     ax.plot([0], [0], "k+", markersize=12, label="anchor")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x / north [m]")
@@ -160,19 +167,39 @@ def _finish(ax, title, ylabel, rows, empty_what) -> None:
         ax.text(0.5, 0.5, f"no {empty_what} in this log", transform=ax.transAxes, ha="center")
 
 
-class _Columns(dict):
-    """Named float columns of one series (a missing value is NaN); true when it has rows."""
+class _Series:
+    """The drawn values of one kind of reading, each a bounded envelope against time
+    (`line(name)`), and optionally the ground track of two of them (`track()`: an envelope of
+    the pair, so each bucket keeps both coordinates' extremes); true when it has rows. A
+    missing value (None) is NaN: a gap in its line."""
 
-    def __init__(self, names):
-        super().__init__((n, array("d")) for n in ("t_s",) + names)
-        self._appends = [c.append for c in self.values()]
+    def __init__(self, names, track=None):
+        self.rows = 0
+        self._lines = {n: Envelope() for n in names}
+        self._puts = [e.add for e in self._lines.values()]
+        self._track = Envelope(2) if track else None
+        self._track_at = tuple(names.index(n) for n in track) if track else ()
 
-    def add(self, values) -> None:
-        for put, v in zip(self._appends, values):
-            put(math.nan if v is None else v)
+    def add(self, t_s, values) -> None:
+        """One reading: its time, then its values in `names` order."""
+        self.rows += 1
+        values = [math.nan if v is None else v for v in values]
+        for put, v in zip(self._puts, values):
+            put(t_s, v)
+        if self._track is not None:
+            i, j = self._track_at
+            self._track.add(t_s, values[i], values[j])
+
+    def line(self, name):
+        t, (v,) = self._lines[name].drawn()
+        return t, v
+
+    def track(self):
+        _, (a, b) = self._track.drawn()
+        return a, b
 
     def __bool__(self) -> bool:
-        return len(self["t_s"]) > 0
+        return self.rows > 0
 
 
 IMU_DRAWN = ("accel_x_mps2", "accel_y_mps2", "yaw_rate_dps", "compass_deg", "wind_speed_mps",
@@ -183,19 +210,21 @@ CAMERA_DRAWN = ("x_m", "y_m", "vx_mps", "vy_mps")
 
 def _columns(source):
     """One pass over the log's events: the values the graphs draw, and nothing else."""
-    imu, gps, cam = _Columns(IMU_DRAWN), _Columns(GPS_DRAWN), _Columns(CAMERA_DRAWN)
-    control = _Columns(("heading_ref_deg",))
-    motors = _Columns(("motor1_permille", "motor2_permille"))
+    imu = _Series(IMU_DRAWN)
+    gps = _Series(GPS_DRAWN, track=("north_m", "east_m"))
+    cam = _Series(CAMERA_DRAWN, track=("x_m", "y_m"))
+    control = _Series(("heading_ref_deg",))
+    motors = _Series(("motor1_permille", "motor2_permille"))
     readings = {"imu": (imu, IMU_DRAWN), "gps": (gps, GPS_DRAWN)}
     for kind, t, a, r in source.events():
         if kind in readings:
             cols, names = readings[kind]
-            cols.add([r.t_s] + [getattr(r, n) for n in names])
+            cols.add(r.t_s, [getattr(r, n) for n in names])
         elif kind == "camera":
             if r.valid:
-                cam.add([r.t_s] + [getattr(r, n) for n in CAMERA_DRAWN])
+                cam.add(r.t_s, [getattr(r, n) for n in CAMERA_DRAWN])
         elif kind == "control":
-            control.add((a["t_s"], a["heading_ref_deg"]))
+            control.add(a["t_s"], (a["heading_ref_deg"],))
         elif kind == "uplink" and a.name == "MOTORS":
-            motors.add((t, a.fields["motor1_permille"], a.fields["motor2_permille"]))
+            motors.add(t, (a.fields["motor1_permille"], a.fields["motor2_permille"]))
     return imu, gps, cam, control, motors
