@@ -122,5 +122,6 @@ def plot_truth(rows, path: str | os.PathLike, first_ref: float, title: str = "")
     ax.legend(loc="best", fontsize=8)
     if title:
         fig.suptitle(title)
-    save_figure(fig, os.fspath(path), 100)
+    decimated = not (track.exact and all(e.exact for e in drawn.values()))
+    save_figure(fig, os.fspath(path), 100, decimated=decimated)
     return os.fspath(path)

@@ -28,12 +28,12 @@ least two buckets. A part draws at most 2 + 2n rows (4 for one value): at most 1
 a line with no gaps, as in the exact form.
 
 How: rows are appended to float arrays (8 bytes a value and its time); once past exact_rows,
-every `chunk_rows` new rows the whole store is reduced with numpy to the rows its buckets keep.
+every `chunk_rows` new rows (default 2 x max_buckets = 8192) the whole store is reduced with numpy to the rows its buckets keep.
 The rows a bucket keeps reduce to the same bucket again (the same head, gaps, middle and tail),
 so reducing kept rows with new ones, or merging two buckets when the width doubles, gives what
 one reduction of the whole series would: the result does not depend on when the reductions ran.
-Memory: at most about exact_rows + chunk_rows rows a series (under 0.5 MB for one value),
-whatever the flight's length.
+Memory: at most 4 x max_buckets + chunk_rows rows a series with no gaps (24 576: under 0.4 MB
+for one value), whatever the flight's length.
 """
 from __future__ import annotations
 
@@ -53,14 +53,17 @@ class Envelope:
     __slots__ = ("n_values", "max_buckets", "exact_rows", "chunk_rows", "origin_s", "width_s",
                  "_rows_reduced", "_t", "_cols", "_reduced_rows", "_room", "_put_t", "_puts")
 
-    def __init__(self, n_values: int = 1, max_buckets: int = MAX_BUCKETS,
-                 exact_rows: int | None = None, chunk_rows: int = 8192):
-        if n_values < 1 or max_buckets < 2 or chunk_rows < 1:
+    def __init__(self, n_values: int = 1, max_buckets: int | None = None,
+                 exact_rows: int | None = None, chunk_rows: int | None = None):
+        max_buckets = MAX_BUCKETS if max_buckets is None else max_buckets
+        exact_rows = 4 * max_buckets if exact_rows is None else exact_rows
+        chunk_rows = 2 * max_buckets if chunk_rows is None else chunk_rows
+        if n_values < 1 or max_buckets < 2 or chunk_rows < 1 or exact_rows < 0:
             raise ValueError("an envelope needs at least one value, two buckets and one row a "
                              "chunk")
         self.n_values = n_values
         self.max_buckets = max_buckets
-        self.exact_rows = 4 * max_buckets if exact_rows is None else exact_rows
+        self.exact_rows = exact_rows
         self.chunk_rows = chunk_rows
         self.origin_s: float | None = None     # set when the rows stop being kept exactly
         self.width_s: float | None = None      # None: exact (every row kept)

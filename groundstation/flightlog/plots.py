@@ -58,9 +58,9 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     def series(rows, attr):
         return rows.line(attr)
 
-    def save(name: str, fig) -> None:
+    def save(name: str, fig, *drawn) -> None:
         path = os.path.join(os.fspath(out_dir), f"{name}.png")
-        save_figure(fig, path, dpi)
+        save_figure(fig, path, dpi, decimated=not all(rows.exact for rows in drawn))
         paths.append(path)
 
     def lines(name, title, ylabel, rows, attrs_labels, empty_what):
@@ -68,7 +68,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
         for attr, label in attrs_labels:
             ax.plot(*series(rows, attr), label=label, linewidth=1)
         _finish(ax, title, ylabel, rows, empty_what)
-        save(name, fig)
+        save(name, fig, rows)
 
     lines("gps_position", "Position (GPS, local axes about the anchor)", "m", gps,
           [("north_m", "north"), ("east_m", "east"), ("down_m", "down")], "GPS packets")
@@ -90,14 +90,14 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     if control:
         ax.step(*control.line("heading_ref_deg"), where="post", label="reference", linewidth=1)
     _finish(ax, "Heading", "deg", imu, "IMU packets")
-    save("heading", fig)
+    save("heading", fig, imu, control)
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     ax1.plot(*series(imu, "wind_speed_mps"), linewidth=1, label="speed (anemometer)")
     _finish(ax1, "Wind", "m/s", imu, "IMU packets")
     ax2.plot(*series(imu, "wind_from_deg"), ".", markersize=1.5, label="from (wind vane)")
     _finish(ax2, None, "deg", imu, "IMU packets")
-    save("wind", fig)
+    save("wind", fig, imu)
 
     lines("pitch_roll", "Pitch and roll (from the accelerometer)", "deg", imu,
           [("pitch_deg", "pitch"), ("roll_deg", "roll")], "IMU packets")
@@ -116,7 +116,7 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
         ax1.plot(*series(imu, "motor2_applied_pct"), ":", linewidth=1, label="motor 2 applied")
     _finish(ax1, "Motor commands and thrust", "%", motors, "MOTORS packets")
     _finish(ax2, None, "N", motors, "MOTORS packets")
-    save("motor_thrust", fig)
+    save("motor_thrust", fig, motors, imu)
 
     fig, ax = plt.subplots(figsize=(6, 6))
     if cam_valid:
@@ -133,21 +133,29 @@ def plot_log(log_path: str | os.PathLike, out_dir: str | os.PathLike,
     if not cam_valid and not gps:
         ax.text(0.5, 0.5, "no camera fixes or GPS packets in this log", transform=ax.transAxes,
                 ha="center")
-    save("ground_track", fig)
+    save("ground_track", fig, cam_valid, gps)
     return paths
 
 
 #: Agg draws a line of more vertices than this in pieces of this many: its rasteriser keeps a
 #: cell for every pixel a line crosses, so one noisy line of N points takes memory in
-#: proportion to N (about 50 MB for 30 000 IMU samples, 10 minutes at 50 Hz). Lines up to this
-#: length are drawn as one path, exactly as before; a longer one's pieces meet at a shared
-#: vertex (a difference at the joins only, on flights over 10.9 minutes at 50 Hz).
+#: proportion to N and to how far it swings (about 50 MB for 30 000 IMU samples, 10 minutes at
+#: 50 Hz). A figure whose lines are all exact (every sample) is drawn with this, so a line up to
+#: this length is one path, exactly as before.
 AGG_CHUNK_VERTICES = 32768
+#: ... and a figure with a decimated line (an envelope past its exact form: a long flight's)
+#: with this: an envelope's 16 384 points swing across the axes several times a pixel column
+#: (80 MB for the two accelerometer lines of a 600 s flight drawn whole, 9 MB in pieces of
+#: this many). The pieces meet at a shared vertex: a difference at the joins only.
+DECIMATED_CHUNK_VERTICES = 1024
 
 
-def save_figure(fig, path: str, dpi: int) -> None:
-    """Lay out, write and free one figure (its memory back before the next one is drawn)."""
-    with plt.rc_context({"agg.path.chunksize": AGG_CHUNK_VERTICES}):
+def save_figure(fig, path: str, dpi: int, decimated: bool = False) -> None:
+    """Lay out, write and free one figure (its memory back before the next one is drawn).
+    decimated: the figure has a line drawn from a decimated envelope (drawn in pieces of
+    DECIMATED_CHUNK_VERTICES rather than AGG_CHUNK_VERTICES)."""
+    chunk = DECIMATED_CHUNK_VERTICES if decimated else AGG_CHUNK_VERTICES
+    with plt.rc_context({"agg.path.chunksize": chunk}):
         fig.tight_layout()
         fig.savefig(partial_path(path), dpi=dpi, format="png")
     plt.close(fig)
@@ -189,6 +197,12 @@ class _Series:
         if self._track is not None:
             i, j = self._track_at
             self._track.add(t_s, values[i], values[j])
+
+    @property
+    def exact(self) -> bool:
+        """Every line drawn point for point (no envelope past its exact form)."""
+        return all(e.exact for e in self._lines.values()) and (
+            self._track is None or self._track.exact)
 
     def line(self, name):
         t, (v,) = self._lines[name].drawn()
