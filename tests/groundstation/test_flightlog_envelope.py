@@ -92,6 +92,14 @@ def test_the_envelope_keeps_rows_of_the_series_in_order_and_each_bucket_extreme(
         if not is_gap(drawn[a]) and not is_gap(drawn[b]):
             if any(is_gap(r) for r in rows[pos[a] + 1:pos[b]]):
                 assert k_drawn[a] == k_drawn[b]
+    # a gap drawn starts and ends at the series' own samples: a drawn NaN row's finite
+    # neighbours in the series are drawn too (the line stops and restarts where it did)
+    drawn_at = set(pos)
+    for p in pos:
+        if is_gap(rows[p]):
+            for q in (p - 1, p + 1):
+                if 0 <= q < len(rows) and not is_gap(rows[q]):
+                    assert q in drawn_at, (p, q)
     # bounded rows: a bucket draws at most 4 rows a part (3 parts) and 2 NaN rows
     assert len(drawn) <= SMALL["max_buckets"] * (3 * 4 + 2)
     assert env.stored_rows <= len(drawn) + SMALL["chunk_rows"]
