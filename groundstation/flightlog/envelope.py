@@ -22,18 +22,19 @@ in three parts, before its first NaN row (the head), after its last (the tail) a
 gap that touches a bucket's edge; it can be drawn across a gap only inside one bucket's middle
 (between two NaN rows of that bucket), less than half a pixel column wide.
 
-The bound: 2048 buckets over the flight's span are more than twice the widest figure's 800
-pixel columns (8 in at 100 dpi; every axes is narrower), so each pixel column is covered by at
-least two buckets. A part draws at most 2 + 2n rows (4 for one value): at most 16 384 points for
-a line with no gaps, as in the exact form.
+The bound: 2048 buckets over the flight's span are more than twice the 800 pixel columns of
+the widest figure (the ground station's, 8 in at 100 dpi; the truth plot's 12 in hold two
+columns of axes; every axes is narrower than its figure), so each pixel column of a line's axes
+is covered by at least two buckets. A part draws at most 2 + 2n rows (4 for one value): at most
+16 384 points for a line with no gaps, as in the exact form.
 
 How: rows are appended to float arrays (8 bytes a value and its time); once past exact_rows,
-every `chunk_rows` new rows (default 2 x max_buckets = 8192) the whole store is reduced with numpy to the rows its buckets keep.
-The rows a bucket keeps reduce to the same bucket again (the same head, gaps, middle and tail),
-so reducing kept rows with new ones, or merging two buckets when the width doubles, gives what
-one reduction of the whole series would: the result does not depend on when the reductions ran.
-Memory: at most 4 x max_buckets + chunk_rows rows a series with no gaps (24 576: under 0.4 MB
-for one value), whatever the flight's length.
+every `chunk_rows` new rows (default 2 x max_buckets = 8192) the whole store is reduced with
+numpy to the rows its buckets keep. The rows a bucket keeps reduce to the same bucket again
+(the same head, gaps, middle and tail), so reducing kept rows with new ones, or merging two
+buckets when the width doubles, gives what one reduction of the whole series would: the result
+does not depend on when the reductions ran. Memory: at most 4 x max_buckets + chunk_rows rows a
+series with no gaps (24 576: under 0.4 MB for one value), whatever the flight's length.
 """
 from __future__ import annotations
 
@@ -111,7 +112,8 @@ class Envelope:
         return self._t, self._cols
 
     def bucket_of(self, t_s) -> np.ndarray:
-        """The bucket of each time (a time before the origin: bucket 0), not clamped."""
+        """The bucket of each time (past the exact form; a time before the origin: bucket 0).
+        The envelope also puts a row whose time went back in the bucket of the row before."""
         x = (np.asarray(t_s, dtype=float) - self.origin_s) / self.width_s
         return np.floor(np.maximum(x, 0.0)).astype(np.int64)
 
@@ -123,7 +125,7 @@ class Envelope:
             span_s = float(t.max()) - self.origin_s
             # the rows so far fill half the buckets (any width would do: doubling aligns them)
             self.width_s = span_s / (self.max_buckets // 2) if span_s > 0 else 1.0
-        k = np.maximum.accumulate(self.bucket_of(t))   # a time that went back: the bucket before
+        k = np.maximum.accumulate(self.bucket_of(t))   # a time that went back: the row before's
         while int(k[-1]) >= self.max_buckets:
             self.width_s *= 2.0
             k //= 2                     # floor(x / 2) == floor(floor(x) / 2): the same buckets
