@@ -12,10 +12,10 @@ note saying so, so that the set of files is always the same. A file that is not 
 all raises `NotAFlightLog` before anything is written.
 
 Each line is drawn from a bounded min/max envelope of its series (`flightlog/envelope.py`): every
-sample while a series has at most 16 384 (5.4 min of the 50 Hz IMU, 27 min of 10 Hz GPS), so a
-short flight's graphs are exactly as before; past that at most 4096 time buckets a line, each
-keeping its first, last, minimum and maximum sample, at least two buckets a pixel column. The
-memory the graphs take no longer grows with the flight.
+sample while a series has at most 16 384 (5.4 min of the 50 Hz IMU or camera, 68 min of the
+4 Hz GPS), so a short flight's graphs are exactly as before; past that at most 4096 time buckets
+a line, each keeping its first, last, minimum and maximum sample, at least two buckets a pixel
+column. The memory the graphs take no longer grows with the flight.
 """
 from __future__ import annotations
 

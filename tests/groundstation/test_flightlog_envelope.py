@@ -5,7 +5,7 @@ edge, a short series kept whole, and the same result whenever its reductions ran
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from groundstation.flightlog.envelope import MAX_BUCKETS, Envelope
@@ -17,9 +17,11 @@ values = st.one_of(st.floats(-1e6, 1e6, allow_nan=False), st.just(NAN),
 
 
 @st.composite
-def series(draw, n_values=1, max_rows=600):
-    """Rows (t_s, v...) with non-decreasing times (repeats allowed) and NaN gaps."""
-    steps = draw(st.lists(st.one_of(st.just(0.0), st.floats(1e-3, 50.0)), min_size=1,
+def series(draw, n_values=1, max_rows=600, distinct_times=False):
+    """Rows (t_s, v...) with non-decreasing times (repeats allowed unless distinct_times) and
+    NaN gaps."""
+    step = st.floats(1e-3, 50.0)
+    steps = draw(st.lists(step if distinct_times else st.one_of(st.just(0.0), step), min_size=1,
                           max_size=max_rows))
     t0 = draw(st.floats(-1e4, 1e4))
     ts = list(np.cumsum([t0] + steps[1:]))
@@ -87,22 +89,52 @@ def test_the_envelope_keeps_rows_of_the_series_in_order_and_each_bucket_extreme(
         # a bucket with a gap draws one
         assert any(is_gap(r) for r, kr in zip(rows, k_rows) if kr == k) == \
             any(is_gap(d) for d, kd in zip(drawn, k_drawn) if kd == k)
-    # a line joins two drawn rows across a gap of the series only inside one bucket
-    for a, b in zip(range(len(drawn) - 1), range(1, len(drawn))):
-        if not is_gap(drawn[a]) and not is_gap(drawn[b]):
-            if any(is_gap(r) for r in rows[pos[a] + 1:pos[b]]):
-                assert k_drawn[a] == k_drawn[b]
+    # bounded rows: a bucket draws at most 4 rows a part (3 parts) and 2 NaN rows
+    assert len(drawn) <= SMALL["max_buckets"] * (3 * 4 + 2)
+    assert env.stored_rows <= len(drawn) + SMALL["chunk_rows"]
+
+
+# a bucket with two gaps and finite rows around both (the rows next to each gap must stay;
+# random series seldom have it with buckets of a few rows)
+TWO_GAPS = [(i * 1.0, v) for i, v in enumerate(
+    [1.0, 2.0, 3.0, NAN, 5.0, 6.0, 7.0, NAN, 9.0, 8.0, 7.0, 6.0, 5.0, 4.0, 3.0, 2.0, 1.0] * 3)]
+
+
+@settings(max_examples=300, deadline=None)
+@given(series(distinct_times=True))
+@example(TWO_GAPS)
+def test_gaps_are_bridged_only_inside_a_bucket_and_end_at_the_series_own_samples(rows):
+    # distinct times: each drawn row is found where it is in the series
+    env, drawn = envelope_of(rows, **SMALL)
+    pos = matched_positions(drawn, rows)
+    assert pos is not None
+    if env.exact:
+        return
+    k_rows = env.bucket_of([r[0] for r in rows])
+    k_drawn = env.bucket_of([d[0] for d in drawn])
+    drawn_at = set(pos)
+    # each bucket's first and last NaN rows are drawn
+    gaps_of = {}
+    for i, (r, k) in enumerate(zip(rows, k_rows)):
+        if is_gap(r):
+            gaps_of.setdefault(int(k), []).append(i)
+    for k, gaps in gaps_of.items():
+        assert gaps[0] in drawn_at and gaps[-1] in drawn_at, (k, gaps)
+    # a line joins two drawn rows across a gap of the series only inside one bucket's middle:
+    # between its first and last NaN rows
+    for a in range(len(drawn) - 1):
+        if not is_gap(drawn[a]) and not is_gap(drawn[a + 1]):
+            if any(is_gap(r) for r in rows[pos[a] + 1:pos[a + 1]]):
+                k = int(k_drawn[a])
+                assert k_drawn[a + 1] == k
+                assert gaps_of[k][0] < pos[a] and pos[a + 1] < gaps_of[k][-1]
     # a gap drawn starts and ends at the series' own samples: a drawn NaN row's finite
     # neighbours in the series are drawn too (the line stops and restarts where it did)
-    drawn_at = set(pos)
     for p in pos:
         if is_gap(rows[p]):
             for q in (p - 1, p + 1):
                 if 0 <= q < len(rows) and not is_gap(rows[q]):
                     assert q in drawn_at, (p, q)
-    # bounded rows: a bucket draws at most 4 rows a part (3 parts) and 2 NaN rows
-    assert len(drawn) <= SMALL["max_buckets"] * (3 * 4 + 2)
-    assert env.stored_rows <= len(drawn) + SMALL["chunk_rows"]
 
 
 @settings(max_examples=150, deadline=None)
