@@ -87,6 +87,20 @@ class SerialTransmitter:
         self.bytes_sent += n
         return first
 
+    def drop_waiting(self) -> int:
+        """Forget the frames not yet started (the sender was reset); returns how many."""
+        now = self.sched.now
+        self._prune(now)
+        n = len(self._starts) - self._head
+        if n:
+            self.wire.retract(now)
+            self.bytes_sent -= n
+        self._starts = []
+        self._bytes = bytearray()
+        self._head = 0
+        self._free = max(float(now), self._started_end)
+        return n
+
     def set_baud(self, baud: float) -> None:
         """From now on send at `baud`; frames not yet started are re-sent at the new rate."""
         if not baud > 0:
