@@ -154,8 +154,8 @@ class Bench:
             self.peer = peer if peer is not None else make_peer("auto", scenario)
             self.slot = PeerSlot(self.peer, self.wires.radio_down_ground, self.wires.camera,
                                  self.wires.radio_up_ground, fcy, self.slice_cycles)
-            refs = getattr(self.peer, "references", None)
-            epochs = getattr(self.peer, "reference_epochs", None)
+            refs = self.peer.references
+            epochs = self.peer.reference_epochs
         elif ground == "external":
             static = stated_references(scenario)
             refs = lambda t_s: static    # noqa: E731
@@ -167,18 +167,22 @@ class Bench:
         # the trust audit: packets each receiver accepted against what its sender sent
         self.audits: dict[str, PacketAudit] = {}
         now = lambda: self.mcu.sched.now     # noqa: E731
-        add_listener = getattr(self.peer, "add_packet_listener", None)
-        if add_listener is not None:
-            down = self.audits["radio-down"] = PacketAudit(
-                "radio-down", self.wires.radio_down_gondola, wiring.RADIO_BAUD,
-                link.LinkParser("down"), now, fcy)
-            add_listener(lambda port, packet, t_s: port == "radio" and down.delivered(packet))
-        uplink = getattr(getattr(self.board, "firmware", None), "uplink", None)
-        if uplink is not None and hasattr(uplink, "listeners"):
+        if self.peer is not None:
+            down = None                 # made only for a peer that reports what it accepts
+
+            def delivered(port, packet, t_s):
+                if port == "radio":
+                    down.delivered(packet)
+            if self.peer.add_packet_listener(delivered):
+                down = self.audits["radio-down"] = PacketAudit(
+                    "radio-down", self.wires.radio_down_gondola, wiring.RADIO_BAUD,
+                    link.LinkParser("down"), now, fcy)
+        uplink_listeners = self.board.uplink_listeners()
+        if uplink_listeners is not None:
             up = self.audits["radio-up"] = PacketAudit(
                 "radio-up", self.wires.radio_up_ground, wiring.RADIO_BAUD,
                 link.LinkParser("up"), now, fcy)
-            uplink.listeners.append(up.delivered)
+            uplink_listeners.append(up.delivered)
         # monitors: the bench's own view of the GPS line (the peer does not see it)
         self._gps_monitor = LineReceiver(self.wires.gps, wiring.GPS_BAUD)
         self._gps_parser = ubx.UbxParser()
@@ -288,8 +292,8 @@ class Bench:
         mcu = self.mcu
         st = mcu.stats()
         simulated_s = mcu.sched.now / self.fcy_hz
-        peer_links = self.peer.link_stats() if self.peer is not None and hasattr(self.peer, "link_stats") else {}
-        imu = getattr(self.peer, "last_imu", None) if self.peer is not None else None
+        peer_links = self.peer.link_stats() if self.peer is not None else {}
+        imu = self.peer.last_imu if self.peer is not None else None
         links = {
             "radio-down": {"bytes_sent_by_gondola": self.wires.radio_down_gondola.frames_sent,
                            "bytes_at_ground": self.wires.radio_down_ground.frames_sent},
@@ -306,7 +310,7 @@ class Bench:
             links["radio-up"]["firmware"] = {"good": imu["cmd_good"], "bad": imu["cmd_bad"]}
             links["gps"]["firmware"] = {"good": imu["gps_good"], "bad": imu["gps_bad"],
                                         "uart_overruns": imu["uart_overruns"]}
-            fw = getattr(self.board, "firmware", None)
+            fw = self.board.firmware
             if fw is not None and fw.boot_count > 1:
                 # the PIC reset: its counters restarted; the bench's tally goes on
                 total = fw.counters_since_power_on()
@@ -344,8 +348,8 @@ class Bench:
                          "missed_interrupts": sum(s.missed for s in st.sources.values())},
             "trust": {name: a.stats for name, a in self.audits.items()},
             "faults": self.faults.stats(),
-            "board": self.board.stats() if hasattr(self.board, "stats") else {},
-            "peer": (self.peer.stats() if self.peer is not None and hasattr(self.peer, "stats") else None),
+            "board": self.board.stats(),
+            "peer": self.peer.stats() if self.peer is not None else None,
             "taps": {t.stream: {"file": os.path.basename(t.path), "bytes": t.bytes} for t in self.taps},
         }
         if self.gps_replay is not None:
@@ -379,7 +383,5 @@ class Bench:
                     export_timeline(self._trace_path, partial_path(self.timeline),
                                     entry_latency_cycles=self.mcu.cpu.entry_latency_cycles)
                     finish_partial(self.timeline)
-            close = getattr(self.board, "close", None)
-            if close is not None:
-                close()
+            self.board.close()
 

@@ -32,6 +32,8 @@ from firmware_emu.devices.mcu_faults import McuFault, McuResetInjector
 from firmware_emu.devices.wind_vane import WindVaneFault
 from firmware_emu.firmware import FirmwareParams, GondolaFirmware
 
+from .board_base import Board
+
 __all__ = ["GondolaBoard", "build_board", "DEVICE_SEED_NAMES", "FAULT_SETTINGS"]
 
 DEVICE_SEED_NAMES = ("gyro", "accelerometer", "wind_vane", "anemometer", "compass", "gps", "esc1",
@@ -47,10 +49,11 @@ FAULT_SETTINGS = {"radio-down": RadioFaults, "radio-up": RadioFaults, "gps": Gps
                   "camera": CameraFault}
 
 
-class GondolaBoard:
+class GondolaBoard(Board):
     """The devices and the firmware of one run; what the bench asks of a board."""
 
     fault_targets = tuple(FAULT_SETTINGS)
+    plans_faults = True         # the radios decide a byte's fate when it is announced
 
     def __init__(self, ctx):
         s = ctx.scenario
@@ -108,6 +111,9 @@ class GondolaBoard:
         if until_s is not None:
             sched.at(round(until_s * fcy), lambda: device.set_fault(None, sched.now / fcy))
 
+    def uplink_listeners(self) -> list:
+        return self.firmware.uplink.listeners
+
     def stats(self) -> dict:
         out = {"radio-down": dict(self.radio_down.stats), "radio-up": dict(self.radio_up.stats),
                "esc1": dict(self.esc1.stats), "esc2": dict(self.esc2.stats),
@@ -116,7 +122,7 @@ class GondolaBoard:
                           "frames_invalid": self.camera.frames_invalid},
                "anemometer": {"pulses": self.devices.anemometer.pulses},
                "firmware": self.firmware.counters()}
-        if self.gps is not None and hasattr(self.gps, "stats"):
+        if self.gps is not None:
             out["gps"] = dict(self.gps.stats)
         if self._faulted:        # only in runs with device faults (clean runs' summaries stay)
             out["faults"] = self._fault_stats()

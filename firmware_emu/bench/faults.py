@@ -76,23 +76,22 @@ class FaultSchedule:
     def check(self, board) -> None:
         """Every event names one of `board.fault_targets` with settings it accepts
         (`board.check_fault(target, settings, label)` raises ScenarioError naming label.key)."""
-        targets = tuple(getattr(board, "fault_targets", ()))
-        check = getattr(board, "check_fault", None)
+        targets = tuple(board.fault_targets)
         for e in self.events:
             if e.target not in targets:
                 known = ", ".join(targets) if targets else "none: this board has no fault targets"
                 raise ScenarioError(f"faults.events[{e.index}].target: unknown target {e.target!r} (known: {known})")
-            if check is not None:
-                check(e.target, e.settings, f"faults.events[{e.index}]")
+            board.check_fault(e.target, e.settings, f"faults.events[{e.index}]")
 
     def start(self, sched, fcy_hz: int, board) -> None:
-        """A board with `schedule_fault(target, settings, at_s, until_s)` gets the whole plan now
-        (the radio decides a byte's fate when the byte is announced, which may be before its
-        start); otherwise `set_fault(target, settings | None, t_s)` is called at each instant."""
-        plan = getattr(board, "schedule_fault", None)
+        """A board that `plans_faults` gets the whole plan now, `schedule_fault(target, settings,
+        at_s, until_s)` (the radio decides a byte's fate when the byte is announced, which may be
+        before its start); otherwise `set_fault(target, settings | None, t_s)` is called at each
+        instant (firmware_emu/bench/board_base.py)."""
+        plan = board.plans_faults
         for e in self.events:
-            if plan is not None:
-                plan(e.target, e.settings, e.at_s, e.until_s)
+            if plan:
+                board.schedule_fault(e.target, e.settings, e.at_s, e.until_s)
                 self.switched.append((e.at_s, e.target, "on"))
                 if e.until_s is not None:
                     self.switched.append((e.until_s, e.target, "off"))
@@ -100,7 +99,7 @@ class FaultSchedule:
             sched.at(round(e.at_s * fcy_hz), lambda e=e: self._switch(board, e, e.settings, sched, fcy_hz))
             if e.until_s is not None:
                 sched.at(round(e.until_s * fcy_hz), lambda e=e: self._switch(board, e, None, sched, fcy_hz))
-        if plan is not None:
+        if plan:
             self.switched.sort(key=lambda x: x[0])
 
     def _switch(self, board, e: FaultEvent, settings, sched, fcy_hz) -> None:

@@ -159,7 +159,7 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             if truth is not None:
                 truth.close()
             if log is not None:
-                if bench.peer is not None and hasattr(bench.peer, "core"):
+                if bench.peer is not None and bench.peer.core is not None:
                     bench.peer.core.stop_logging()
                 log.close()
                 finish_partial(os.path.join(out_dir, FLIGHT_LOG))

@@ -54,14 +54,18 @@ class SaturationRecord:
     controller sample (GroundStationPeer.saturation). Zero with a peer that has no controllers."""
 
     def __init__(self, peer, step_s: float):
-        self._saturation = getattr(peer, "saturation", None)
+        self._saturation = peer.saturation if peer is not None else None
         self.step_s = step_s
         self.yaw = self.thrust = self.motor = 0
 
     def record(self, truth) -> None:
         if self._saturation is None:
             return
-        yaw, thrust, motor = self._saturation()
+        now = self._saturation()
+        if now is None:                 # a peer without controllers
+            self._saturation = None
+            return
+        yaw, thrust, motor = now
         self.yaw += yaw
         self.thrust += thrust
         self.motor += motor

@@ -3,6 +3,7 @@ into (slot.py), the scripted peer of `[[script]]` (scripted.py), the ground stat
 (ground_station.py) with its scripted operator (operator.py), and the names `--peer` takes
 (registry.py)."""
 from .scripted import ScriptedPeer, script_from_scenario
-from .slot import GroundPeer, PeerSlot
+from .base import GroundPeer
+from .slot import PeerSlot
 
 __all__ = ["GroundPeer", "PeerSlot", "ScriptedPeer", "script_from_scenario"]

@@ -33,6 +33,7 @@ from plant.config import ScenarioError
 from firmware_emu.devices import DeviceConfig
 
 from ..scenario import Scenario
+from .base import GroundPeer
 from .operator import HEADING_ACTIONS, POSITION_ACTIONS, operator_from_scenario
 
 __all__ = ["GroundStationPeer", "ground_station_config", "camera_axes_to_ned", "stated_references"]
@@ -74,7 +75,7 @@ def stated_references(scenario: Scenario):
     return href, camera_axes_to_ned(scenario)(*config.position_reference_m)
 
 
-class GroundStationPeer:
+class GroundStationPeer(GroundPeer):
     def __init__(self, scenario: Scenario, log=None):
         self.scenario = scenario
         self.config = ground_station_config(scenario)
@@ -105,9 +106,10 @@ class GroundStationPeer:
             self._next_action += 1
         return self.core.tick(t_s)
 
-    def add_packet_listener(self, listener) -> None:
+    def add_packet_listener(self, listener) -> bool:
         """`listener(port, packet, t_s)` for each packet the core accepts (the bench's audit)."""
         self.core.add_packet_listener(listener)
+        return True
 
     def _on_packet(self, port: str, packet, t_s: float) -> None:
         if packet.name == "IMU":

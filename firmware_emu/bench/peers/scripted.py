@@ -24,6 +24,7 @@ from protocol import camera as camera_proto
 from protocol import link
 
 from ..scenario import Scenario
+from .base import GroundPeer
 
 __all__ = ["ScriptedPeer", "ScriptEntry", "script_from_scenario", "COMMANDS"]
 
@@ -106,7 +107,7 @@ def script_from_scenario(scenario: Scenario) -> list[ScriptEntry]:
     return entries
 
 
-class ScriptedPeer:
+class ScriptedPeer(GroundPeer):
     """Sends `[[script]]`, parses the radio's downlink and the camera line."""
 
     def __init__(self, entries: list[ScriptEntry], references=(None, None), keep_packets: bool = False):

@@ -10,22 +10,15 @@ with the slice's end time:
 
 and writes `out` into the radio-up line at 115200 from that instant on (queued behind what is
 still being sent). The scripted peer and groundstation.core.GroundStation plug in the same way.
-Optional: `peer.references(t_s) -> (heading_ref_deg | None, (x_m, y_m) | None)` (the
-references in force, for the summary's error statistics) and `peer.stats() -> dict`.
+A peer is a peers/base.py GroundPeer: those three calls, and what the summary, the audit and
+the sweep ask of it (references, stats, ...) with defaults.
 """
 from __future__ import annotations
 
-from typing import Protocol
-
 from ..line import LineReceiver, LineSender
+from .base import GroundPeer
 
 __all__ = ["GroundPeer", "PeerSlot"]
-
-
-class GroundPeer(Protocol):
-    def feed_radio(self, data: bytes, t_s: float) -> object: ...
-    def feed_camera(self, data: bytes, t_s: float) -> object: ...
-    def tick(self, t_s: float) -> bytes: ...
 
 
 class PeerSlot:

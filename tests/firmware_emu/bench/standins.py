@@ -12,6 +12,7 @@ the camera and GPS lines, faults) with behaviour simple enough to predict exactl
 """
 from __future__ import annotations
 
+from firmware_emu.bench.board_base import Board
 from firmware_emu.mcu import IDLE
 from plant.config import ScenarioError
 from protocol import camera as camera_proto
@@ -42,7 +43,7 @@ class Forwarder:
         self.dst.retract(from_cycle + self.latency)
 
 
-class StandInBoard:
+class StandInBoard(Board):
     fault_targets = ("radio-down",)
 
     def __init__(self, ctx):
