@@ -28,6 +28,7 @@ import tty
 import zlib
 
 from plant.config import ScenarioError, apply_overrides, plant_from_scenario, scenario_path
+from plant.config.bounds import check_step
 from plant.config.files import parse_scenario, read_scenario_bytes
 from plant.plant import Plant
 from protocol import plantlink
@@ -125,8 +126,7 @@ def _serve_fds(server: PlantServer, fd_in: int, fd_out: int, slave_fd: int | Non
 def main_serve(args) -> int:
     """The `serve` subcommand (args from plant/__main__.py)."""
     try:
-        if not (args.step > 0 and math.isfinite(args.step)):
-            raise ScenarioError(f"--step: must be > 0, got {args.step}")
+        check_step("--step", args.step)         # bounds.py
         path = scenario_path(args.scenario)
         raw = read_scenario_bytes(path)
         crc = zlib.crc32(raw)

@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from plant.config import ScenarioError, load_scenario, plant_from_scenario, thrust_from_table
-from plant.config.fields import check_number
+from plant.config.bounds import check_duration
 from plant.plant import DEFAULT_STEP_S, Plant
 
 COLUMNS = ["t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "u_mps", "v_mps", "w_mps",
@@ -61,13 +61,9 @@ def prepare(scenario: str, duration_s: float | None = None, seed: int | None = N
             raise ScenarioError(f"{key}: unknown top-level key (known: {', '.join(sorted(TOP_LEVEL))})")
     setup = plant_from_scenario(data, seed)
     # the file's duration_s is checked even when --duration replaces it: a bad file is a bad file
-    scenario_duration_s = check_number("duration_s", data.get("duration_s", 60.0))
-    if not scenario_duration_s > 0:
-        raise ScenarioError(f"duration_s: must be > 0, got {scenario_duration_s:g}")
-    if duration_s is None:
-        duration_s = scenario_duration_s
-    if not (math.isfinite(duration_s) and duration_s > 0):
-        raise ScenarioError(f"duration_s: must be a finite number > 0, got {duration_s:g}")
+    scenario_duration_s = check_duration("duration_s", data.get("duration_s", 60.0))
+    duration_s = (scenario_duration_s if duration_s is None
+                  else check_duration("--duration", duration_s))     # (bounds.py: one day)
     thrust = thrust_from_table(data.get("thrust", {}), setup.params.airship.motor_yaw_arm_m)
     plant = Plant(setup.params, setup.wind, setup.initial, step_s=step_s)
     return Run(plant, thrust, duration_s, data.get("name", scenario))

@@ -20,9 +20,28 @@ larger slip is counted in summary.json.
 """
 from __future__ import annotations
 
+import math
 import time
 
-__all__ = ["WallClock", "Pacer"]
+__all__ = ["WallClock", "Pacer", "MIN_SPEED", "MAX_SPEED", "check_speed"]
+
+# --speed's bounds. Above 1000 a 2 ms slice lasts under 2 us of wall time, finer than a sleep
+# resolves (~50 us here): locking means nothing and the run is fast mode with sleeps (which
+# itself goes ~17x real time on the whole loop). Below 0.001 a slice lasts over 2 s of wall
+# and a minute of flight over 16 hours: slow motion past any use, and a typo (`1e-9`) would
+# look like a hang.
+MIN_SPEED = 0.001
+MAX_SPEED = 1000.0
+
+
+def check_speed(speed, label: str = "--speed") -> float:
+    """`speed` if it is a finite number in [MIN_SPEED, MAX_SPEED], else ValueError naming it."""
+    if isinstance(speed, bool) or not isinstance(speed, (int, float)):
+        raise ValueError(f"{label}: expected a number, got {speed!r}")
+    if not (math.isfinite(speed) and MIN_SPEED <= speed <= MAX_SPEED):
+        raise ValueError(f"{label}: must be a finite number >= {MIN_SPEED:g} and <= {MAX_SPEED:g} "
+                         f"(virtual seconds per wall second), got {speed:g}")
+    return float(speed)
 
 
 class WallClock:
@@ -41,8 +60,7 @@ class Pacer:
                  clock: WallClock | None = None, wait=None):
         """`wait(seconds)` blocks for up to `seconds` (default: the clock's sleep); serve passes
         a select() on its ptys so that bytes from a peer are read while waiting."""
-        if not speed > 0:
-            raise ValueError(f"--speed: must be > 0, got {speed}")
+        check_speed(speed)
         if not slice_s > 0:
             raise ValueError(f"slice_s: must be > 0, got {slice_s}")
         if not max_lag_s > 0:

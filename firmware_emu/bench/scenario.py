@@ -9,12 +9,12 @@ firmware, `[bench]`, `[faults]` and `[[script]]` here). Every error is a one-lin
 """
 from __future__ import annotations
 
-import math
 import pathlib
 import zlib
 from dataclasses import dataclass, field
 
 from plant.config import ScenarioError, apply_overrides
+from plant.config.bounds import check_duration
 from plant.config.files import find_scenario, parse_scenario, read_scenario_bytes, scenarios_in
 
 __all__ = ["Scenario", "load_scenario", "scenario_from_dict", "named_scenarios", "scenario_file",
@@ -109,10 +109,7 @@ def scenario_from_dict(data: dict, *, duration_s: float | None = None, seed: int
         label = "duration_s"
     else:
         label = "--duration"
-    if isinstance(duration_s, bool) or not isinstance(duration_s, (int, float)):
-        raise ScenarioError(f"{label}: expected a number, got {_describe(duration_s)}")
-    if not (math.isfinite(duration_s) and duration_s > 0):
-        raise ScenarioError(f"{label}: must be > 0 and finite, got {duration_s}")
+    duration_s = check_duration(label, duration_s)      # > 0, at most a day (plant.config.bounds)
     label = "seed" if seed is None else "--seed"
     if seed is None:
         seed = data.get("seed", 0)

@@ -31,7 +31,7 @@ from protocol import camera as camera_packets
 
 from firmware_emu.devices.frames import body_to_ned
 from firmware_emu.devices.noise import sequential_generator
-from firmware_emu.devices.params import DeviceParams, require
+from firmware_emu.devices.params import MAX_LATENCY_S, DeviceParams, require
 from firmware_emu.devices.serial_tx import SerialTransmitter
 
 __all__ = ["CameraParams", "CameraTracker"]
@@ -59,7 +59,8 @@ class CameraParams(DeviceParams):
         require(section, "image_px", 2 <= self.image_px <= 1000, "must be 2..1000", self.image_px)
         require(section, "pixel_noise_px", self.pixel_noise_px >= 0, "must be >= 0", self.pixel_noise_px)
         require(section, "baud", self.baud > 0, "must be > 0", self.baud)
-        require(section, "latency_s", self.latency_s >= 0, "must be >= 0", self.latency_s)
+        require(section, "latency_s", 0 <= self.latency_s <= MAX_LATENCY_S,
+                f"must be >= 0 and <= {MAX_LATENCY_S:g} s", self.latency_s)
         require(section, "clock_start_ms", 0 <= self.clock_start_ms <= 0xFFFF_FFFF,
                 "must fit 32 bits", self.clock_start_ms)
         require(section, "start_s", self.start_s >= 0, "must be >= 0", self.start_s)

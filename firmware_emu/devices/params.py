@@ -15,7 +15,12 @@ from typing import Any, Mapping
 from plant.config.errors import ScenarioError
 from plant.config.fields import build       # the one TOML-table-to-dataclass converter
 
-__all__ = ["ScenarioError", "DeviceParams", "build", "require"]
+__all__ = ["ScenarioError", "DeviceParams", "build", "require", "MAX_LATENCY_S"]
+
+# The bound of a link's latency (radio.latency_s, camera.latency_s): the longest timeout anywhere
+# in the rig (gondola.motor_timeout_ms, at most 60 000 ms); a later byte shows nothing a 60 s
+# one does not, and the line holds every byte in flight until then.
+MAX_LATENCY_S = 60.0
 
 
 def require(section: str, field: str, ok: bool, rule: str, value: Any) -> None:

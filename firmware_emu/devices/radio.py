@@ -38,7 +38,7 @@ from collections import deque
 from dataclasses import dataclass, replace
 
 from firmware_emu.devices.noise import sequential_generator
-from firmware_emu.devices.params import DeviceParams, require
+from firmware_emu.devices.params import MAX_LATENCY_S, DeviceParams, require
 
 __all__ = ["RadioFaults", "RadioParams", "RadioLink"]
 
@@ -69,7 +69,8 @@ class RadioParams(DeviceParams):
     faults: RadioFaults = RadioFaults()     # in effect from the start, both directions
 
     def check(self, section: str) -> None:
-        require(section, "latency_s", self.latency_s >= 0, "must be >= 0", self.latency_s)
+        require(section, "latency_s", 0 <= self.latency_s <= MAX_LATENCY_S,
+                f"must be >= 0 and <= {MAX_LATENCY_S:g} s", self.latency_s)
 
 
 _CLEAN = {"bytes_in": 1, "bytes_out": 1}     # counter deltas of a byte passed untouched

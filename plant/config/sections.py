@@ -7,11 +7,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
+from plant.config.bounds import MAX_WIND_MPS
 from plant.config.errors import ScenarioError
 from plant.config.fields import build, check_number, require
 from plant.initial import InitialState
 from plant.parameters import AirshipParams, PlantParams, TetherParams
 from plant.parameters.checks import ParameterError
+from plant.parameters.derived import derive
 from plant.wind import (CompositeWind, ConstantWind, DrydenTurbulence, OneMinusCosineGust,
                         ThesisRandomWind, WindSchedule)
 
@@ -69,8 +73,17 @@ def wind_from_table(table: dict, seed, section: str = "wind"):
         require(f"{section}.{key}", v > 0, "must be > 0", v)
         return v
 
+    def wind_speed(key, v, signed=False):
+        """A speed of the air (>= 0, or either sign with `signed`) within bounds.MAX_WIND_MPS."""
+        if not signed:
+            non_negative(key, v)
+        require(f"{section}.{key}", abs(v) <= MAX_WIND_MPS,
+                f"must be {'within +-' if signed else '<= '}{MAX_WIND_MPS:g} m/s (no surface wind "
+                "measured is faster)", v)
+        return v
+
     if model == "constant":
-        return ConstantWind(non_negative("speed_mps", g("speed_mps", 0.0)), g("from_deg", 0.0))
+        return ConstantWind(wind_speed("speed_mps", g("speed_mps", 0.0)), g("from_deg", 0.0))
     if model == "schedule":
         pts = g("points", kind="raw")
         if not isinstance(pts, list) or not pts:
@@ -80,7 +93,7 @@ def wind_from_table(table: dict, seed, section: str = "wind"):
             if not isinstance(p, list) or len(p) != 3:
                 raise ScenarioError(f"{section}.points[{i}]: expected [t_s, speed_mps, from_deg], got {p!r}")
             t, s, d = (check_number(f"{section}.points[{i}][{j}]", v) for j, v in enumerate(p))
-            non_negative(f"points[{i}][1]", s)
+            wind_speed(f"points[{i}][1]", s)
             out.append((t, s, d))
         try:
             return WindSchedule(tuple(out), g("interpolation", "step", "string"))
@@ -88,14 +101,14 @@ def wind_from_table(table: dict, seed, section: str = "wind"):
             raise ScenarioError(str(e)) from None
     if model == "thesis_random":
         return ThesisRandomWind(
-            non_negative("speed_mps", g("speed_mps", 0.0)), g("from_deg", 0.0), seed,
-            non_negative("speed_jitter_mps", g("speed_jitter_mps", 1.0)),
+            wind_speed("speed_mps", g("speed_mps", 0.0)), g("from_deg", 0.0), seed,
+            wind_speed("speed_jitter_mps", g("speed_jitter_mps", 1.0)),
             positive("speed_period_s", g("speed_period_s", 2.0)),
             non_negative("direction_jitter_deg", g("direction_jitter_deg", 10.0)),
             positive("direction_period_s", g("direction_period_s", 30.0)))
     if model == "dryden":
-        speed = non_negative("speed_mps", g("speed_mps", 0.0))
-        w20 = non_negative("w20_mps", g("w20_mps", speed))
+        speed = wind_speed("speed_mps", g("speed_mps", 0.0))
+        w20 = wind_speed("w20_mps", g("w20_mps", speed))
         frm = g("from_deg", 0.0)
         turb = DrydenTurbulence(speed, frm, seed, positive("altitude_m", g("altitude_m", 20.0)),
                                 w20, positive("sample_s", g("sample_s", 0.05)))
@@ -103,8 +116,10 @@ def wind_from_table(table: dict, seed, section: str = "wind"):
             return CompositeWind([ConstantWind(speed, frm), turb])
         return turb
     if model == "gust":
+        amplitude = wind_speed("amplitude_mps", g("amplitude_mps"), signed=True)
+        down = wind_speed("down_amplitude_mps", g("down_amplitude_mps", 0.0), signed=True)
         return OneMinusCosineGust(g("start_s", 0.0), positive("duration_s", g("duration_s", 10.0)),
-                                  g("amplitude_mps"), g("from_deg", 0.0), g("down_amplitude_mps", 0.0))
+                                  amplitude, g("from_deg", 0.0), down)
     comps = g("components", kind="raw")
     if not isinstance(comps, list) or not comps:
         raise ScenarioError(f"{section}.components: expected an array of wind tables, got {comps!r}")
@@ -135,6 +150,11 @@ def plant_from_scenario(scenario: dict, seed: int | None = None) -> PlantSetup:
     wind = wind_from_table(scenario.get("wind", {}), seed)
     initial = build(InitialState, scenario.get("initial", {}), "initial")
     params = PlantParams(airship, tether)
+    try:
+        derive(airship)             # the plant inverts its mass matrix (eq 2.28 + the rigid body's)
+    except np.linalg.LinAlgError:   # each field within its range, but not all of them together
+        raise ScenarioError("airship: its masses and sizes together give a singular mass matrix "
+                            "(one of them is orders of magnitude off)") from None
     try:
         initial.check_above_ground(params)
     except ParameterError as e:

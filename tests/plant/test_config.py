@@ -146,13 +146,24 @@ def test_a_scenario_that_cannot_be_read_is_blamed_on_the_scenario_not_the_csv(tm
     assert not (tmp_path / "o.csv").exists()
 
 
-@pytest.mark.parametrize("flag, value", [("--duration", "inf"), ("--duration", "nan"), ("--duration", "0"),
-                                         ("--step", "nan"), ("--step", "-0.05"), ("--step", "inf"),
-                                         ("--rate", "nan"), ("--rate", "0"), ("--rate", "inf")])
-def test_cli_needs_finite_positive_duration_step_and_rate(flag, value, tmp_path, capsys):
+DAY = "must be > 0 and <= 86400 s (one day)"
+STEP = "must be >= 0.0001 and <= 1 s"
+RATE = "must be a finite number > 0"
+
+
+@pytest.mark.parametrize("flag, value, rule, shown", [
+    ("--duration", "inf", DAY, "inf"), ("--duration", "nan", DAY, "nan"), ("--duration", "0", DAY, "0"),
+    ("--duration", "1e300", DAY, "1e+300"), ("--duration", "86401", DAY, "86401"),
+    ("--step", "nan", STEP, "nan"), ("--step", "-0.05", STEP, "-0.05"), ("--step", "inf", STEP, "inf"),
+    ("--step", "1e-300", STEP, "1e-300"), ("--step", "1e9", STEP, "1e+09"),
+    ("--rate", "nan", RATE, "nan"), ("--rate", "0", RATE, "0"), ("--rate", "inf", RATE, "inf")])
+def test_cli_bounds_duration_step_and_rate(flag, value, rule, shown, tmp_path, capsys):
+    # bounds.py: a day of flight at most, a step between 0.1 ms and 1 s (1e300 used to run for
+    # ever, 1e-300 too)
     from plant.__main__ import main
     assert main(["simulate", "--scenario", "thesis-sim1", "--csv", str(tmp_path / "o.csv"), flag, value]) == 2
-    assert capsys.readouterr().err == f"error: {flag}: must be a finite number > 0, got {float(value):g}\n"
+    assert capsys.readouterr().err == f"error: {flag}: {rule}, got {shown}\n"
+    assert not (tmp_path / "o.csv").exists()
 
 
 @pytest.mark.parametrize("args, t_s", [(["--scenario", "thesis-sim2-4", "--step", "1", "--rate", "1"], 14.0),
@@ -200,7 +211,7 @@ def test_a_gondola_resting_on_the_ground_or_flying_is_accepted():
 def test_the_files_duration_is_checked_even_when_duration_is_given():
     with pytest.raises(ScenarioError, match='^duration_s: expected a number, got "a"$'):
         prepare("thesis-sim1", duration_s=10.0, overrides=['duration_s="a"'])
-    with pytest.raises(ScenarioError, match="^duration_s: must be > 0, got -5$"):
+    with pytest.raises(ScenarioError, match=r"^duration_s: must be > 0 and <= 86400 s \(one day\), got -5$"):
         prepare("thesis-sim1", duration_s=10.0, overrides=["duration_s=-5"])
 
 

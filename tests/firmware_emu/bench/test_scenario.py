@@ -56,6 +56,7 @@ def test_the_source_checksum_is_of_the_file_bytes(tmp_path):
     ({"thrust": {"motor1_n": 1}}, "thrust: is for `python -m plant simulate` only"),
     ({"duration_s": "long"}, 'duration_s: expected a number, got "long"'),
     ({"duration_s": -1}, "duration_s: must be > 0"),
+    ({"duration_s": 1e15}, "duration_s: must be > 0 and <= 86400 s (one day), got 1e+15"),
     ({"seed": 1.5}, "seed: expected an integer"),
     ({"seed": -3}, "seed: expected an integer"),
     ({"name": 3}, "name: expected a string"),
@@ -84,8 +85,11 @@ def test_invalid_toml_names_the_file(tmp_path):
 @pytest.mark.parametrize("table, message", [
     ({"plant_stepp_s": 0.02}, "bench.plant_stepp_s: unknown key"),
     ({"truth": "cubic"}, 'bench.truth: expected one of interpolated, held, got "cubic"'),
-    ({"plant_step_s": 0}, "bench.plant_step_s: must be > 0"),
+    ({"plant_step_s": 0}, "bench.plant_step_s: must be >= 0.0001 and <= 1 s, got 0"),
+    ({"plant_step_s": 1e9}, "bench.plant_step_s: must be >= 0.0001 and <= 1 s, got 1e+09"),
     ({"peer_slice_s": "fast"}, 'bench.peer_slice_s: expected a number, got "fast"'),
+    ({"peer_slice_s": 1e9}, "bench.peer_slice_s: must be >= 0.0001 and <= 0.1 s, got 1e+09"),
+    ({"peer_slice_s": 1e-9}, "bench.peer_slice_s: must be >= 0.0001 and <= 0.1 s, got 1e-09"),
 ])
 def test_bench_section_errors_name_the_field(table, message):
     with pytest.raises(ScenarioError) as e:
