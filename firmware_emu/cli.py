@@ -9,30 +9,73 @@
     airship-emu sweep SPEC.toml|--builtin NAME [--out DIR] [--workers N | --scheduler ADDRESS]
                     [--resume] [--quiet]                       (docs/sweeps.md)
 
-A bad scenario or argument prints `error: <field>: <problem>` on stderr and exits 2. Ctrl-C
-during a run stops it and still writes its outputs (exit 0); before the run has begun (while it
-is being built) it prints one line and exits 130, the shell's code for SIGINT. A plant that will
-not start or dies mid-run (--plant pty) prints `error: plant ...` and exits 1, after the outputs
-of what ran.
+A bad scenario or argument prints one line on stderr, `error: <field>: <problem>` (or
+`airship-emu run: <argparse's problem>` for a malformed command line), and exits 2, before
+anything in --out is touched: a refused run leaves an earlier run's outputs as they were.
+Ctrl-C or SIGTERM during a run stops it at the next slice and still writes its outputs (exit 0);
+before the run has begun (while it is being built) it prints one line and exits 130 (Ctrl-C)
+or 143 (SIGTERM), the shell's codes for those signals. A plant that will not start or dies
+mid-run (--plant pty) prints `error: plant ...` and exits 1, a plant that diverges (its state
+no longer finite) `error: plant diverged ...` and exits 3, each after the outputs of what ran.
+
+Bounds (each in its error): --duration and a scenario's duration_s at most 86400 s (one day,
+plant/config/bounds.py), --speed 0.001..1000 (bench/pacer.py).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
 
 # nothing heavy at import: a Ctrl-C while numpy and the bench load must reach main's handler
 
 __all__ = ["main"]
 
+EXIT_USAGE = 2
+EXIT_DIVERGED = 3               # as `python -m plant simulate`
+EXIT_SIGTERM = 128 + signal.SIGTERM
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line and exit 2 (the subcommands' parsers too)."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USAGE, f"{self.prog}: {message} (see --help)\n")
+
+
+class Terminated(BaseException):
+    """SIGTERM before a run's own handler is in place (stop_signals.py takes over once it runs).
+    Not a KeyboardInterrupt: CPython would then end the process by SIGINT (see main)."""
+
+
+@contextlib.contextmanager
+def _sigterm(handler):
+    """SIGTERM handled by `handler` inside (nothing changes outside the main thread, where
+    Python allows no handler)."""
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     from .bench.taps import STREAMS
     p.add_argument("--scenario", required=True, help="a built-in scenario (airship-emu scenarios) or a TOML file")
-    p.add_argument("--duration", type=float, help="virtual seconds (run: default the scenario's "
-                   "duration_s; serve: default until stopped)")
+    p.add_argument("--duration", type=float, help="virtual seconds, at most 86400 (run: default the "
+                   "scenario's duration_s; serve: default until stopped)")
     p.add_argument("--seed", type=int, help="seed (default: the scenario's)")
     p.add_argument("--speed", type=float, default=1.0,
-                   help="real-time modes: virtual seconds per wall second (default 1)")
+                   help="real-time modes: virtual seconds per wall second, 0.001..1000 (default 1)")
     p.add_argument("--tap", action="append", default=[], metavar="STREAM=FILE",
                    help=f"record a stream's raw bytes; streams: {', '.join(STREAMS)}")
     p.add_argument("--vcd", metavar="FILE", help="write the MCU's waveforms as VCD (GTKWave)")
@@ -46,7 +89,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 def _parser() -> argparse.ArgumentParser:
     from .bench.peers.registry import peer_names
-    ap = argparse.ArgumentParser(prog="airship-emu", description=__doc__.split("\n\n")[0])
+    ap = _Parser(prog="airship-emu", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="fly a scenario in one process (fast, or --realtime)")
     _common(run)
@@ -68,7 +111,13 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     try:
-        return _main(argv)
+        # until a run's own handler is in place (stop_signals.py), SIGTERM is one line and exit
+        # 143, not a silent kill
+        with _sigterm(_raise_terminated):
+            return _main(argv)
+    except Terminated:
+        print("airship-emu: terminated before the run began", file=sys.stderr)
+        return EXIT_SIGTERM
     except KeyboardInterrupt:       # the run's own handler (stop_signals.py) was not in place yet
         print("airship-emu: interrupted before the run began", file=sys.stderr)
         # CPython 3.11 marks a KeyboardInterrupt that passed through an exec() of a string (scipy
@@ -80,10 +129,6 @@ def main(argv=None) -> int:
 
 
 def _main(argv) -> int:
-    from plant.config import ScenarioError
-
-    from .bench.plant_driver import PlantLinkError
-    from .bench.taps import parse_tap_args
     args = _parser().parse_args(argv)
     if args.command == "scenarios":
         from .bench.scenario import load_scenario, named_scenarios
@@ -91,41 +136,58 @@ def _main(argv) -> int:
             s = load_scenario(name)
             print(f"{name:28s} {s.duration_s:7.0f} s  {s.description}")
         return 0
+    from plant.config import ScenarioError
+
+    from .bench.plant_driver import PlantLinkError
+    from .bench.run import PlantDiverged
     try:
         if args.command == "sweep":
             from .sweep.command import sweep_command
-            return sweep_command(args)
-        try:
-            taps = parse_tap_args(args.tap)
-        except ValueError as e:
-            raise ScenarioError(str(e)) from None
-        if not args.speed > 0:
-            raise ScenarioError(f"--speed: must be > 0, got {args.speed}")
-        if args.duration is not None and not args.duration > 0:
-            raise ScenarioError(f"--duration: must be > 0, got {args.duration}")
-        if args.command == "run":
-            from .bench.run import run_scenario
-            run_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
-                         out_dir=args.out, realtime=args.realtime, speed=args.speed, taps=taps,
-                         vcd=args.vcd, plant=args.plant, peer=args.peer, gps=args.gps, quiet=args.quiet,
-                         plots=not args.no_plots)
-        else:
-            from .bench.serve import serve_scenario
-            serve_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
-                           out_dir=args.out, speed=args.speed, taps=taps, vcd=args.vcd,
-                           plant=args.plant, gps=args.gps)
+            with _sigterm(signal.SIG_DFL):      # as before: its worker processes must not inherit
+                return sweep_command(args)      # a handler that raises
+        return _fly(args)
     except ScenarioError as e:      # anything wrong with what was asked (not a crash mid-run)
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     except OSError as e:
         if e.filename is None:      # not a file that was asked for: a failure while running
             print(f"error: {e.strerror or e}", file=sys.stderr)
             return 1
         print(f"error: {e.filename}: {e.strerror or e}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     except PlantLinkError as e:     # the plant would not start, or went away mid-run (the
         print(f"error: {e}", file=sys.stderr)      # outputs of what ran are written by then)
         return 1
+    except PlantDiverged as e:      # likewise, after the outputs
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_DIVERGED
+
+
+def _fly(args) -> int:
+    """run and serve: the options checked here, the rest by the run before anything is written."""
+    from plant.config import ScenarioError
+    from plant.config.bounds import check_duration
+
+    from .bench.pacer import check_speed
+    from .bench.taps import parse_tap_args
+    try:
+        taps = parse_tap_args(args.tap)
+        check_speed(args.speed)
+    except ValueError as e:
+        raise ScenarioError(str(e)) from None
+    if args.duration is not None:
+        check_duration("--duration", args.duration)
+    if args.command == "run":
+        from .bench.run import run_scenario
+        run_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
+                     out_dir=args.out, realtime=args.realtime, speed=args.speed, taps=taps,
+                     vcd=args.vcd, plant=args.plant, peer=args.peer, gps=args.gps, quiet=args.quiet,
+                     plots=not args.no_plots)
+    else:
+        from .bench.serve import serve_scenario
+        serve_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
+                       out_dir=args.out, speed=args.speed, taps=taps, vcd=args.vcd,
+                       plant=args.plant, gps=args.gps)
     return 0
 
 

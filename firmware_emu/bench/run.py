@@ -18,21 +18,26 @@ Each file is written as `.NAME.partial` beside its place and renamed into place 
 file under its real name.
 
 The last three only with the ground station's core (a scripted peer keeps no flight log);
-`plots=False` (--no-plots) skips the PNG files, the slowest part of the output. A run first
-removes these names from `--out` (clear_outputs), so what is left there is its own.
+`plots=False` (--no-plots) skips the PNG files, the slowest part of the output. Once every input
+is checked (the scenario and its overrides, every option, the paths it will write:
+output_paths.py) and the bench is built (which checks every section: build.py), and only then,
+a run removes these names from `--out` (clear_outputs), so what is left there is its own; a run
+refused before that leaves an earlier run's files exactly as they were.
 """
 from __future__ import annotations
 
 import contextlib
 import json
 import os
+import signal
 import sys
 
 from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import ScenarioError
 
-from .bench import Bench
+from .build import build_bench, discard_bench
 from .hil_gps import gps_source_kind
+from .output_paths import check_output_paths, make_directory, remove_directories
 from .pacer import Pacer, WallClock
 from .peers.registry import make_peer, resolve_peer_name
 from .plant_driver import PlantLinkError
@@ -41,6 +46,7 @@ from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
+           "PlantDiverged",
            "clear_outputs", "FLIGHT_LOG", "OUTPUT_FILES"]
 
 FLIGHT_LOG = "flight.log"
@@ -81,12 +87,25 @@ def configuration_errors():
         raise ScenarioError(str(e)) from None
 
 
+class PlantDiverged(RuntimeError):
+    """The in-process plant's state stopped being finite mid-run: values the scenario allows
+    (within their bounds) that a fixed-step RK4 at bench.plant_step_s cannot fly. The outputs
+    of what ran are written, then this is raised: one line, exit 3, as `python -m plant
+    simulate` says it (with --plant pty the plant process reports it: exit 1, a plant error)."""
+
+    def __init__(self, bench):
+        self.t_s = bench.now_s
+        super().__init__(f"plant diverged at t = {self.t_s:.3f} s (its state is not finite) with a "
+                         f"{bench.params.plant_step_s:g} s step: check the scenario's values or "
+                         "reduce bench.plant_step_s; the outputs hold the flight before it")
+
+
 def write_summary(summary: dict, out_dir: str) -> str:
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "summary.json")
-    with open(partial_path(path), "w") as f:
-        json.dump(summary, f, indent=2, allow_nan=False, default=_json_default)
-        f.write("\n")
+    text = json.dumps(summary, indent=2, allow_nan=False, default=_json_default)   # (whole, then
+    with open(partial_path(path), "w") as f:                                       # written)
+        f.write(text + "\n")
     return finish_partial(path)
 
 
@@ -100,42 +119,56 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                  realtime=False, speed=1.0, taps=None, vcd=None, plant="inprocess", peer="auto",
                  gps=None, make_board=None, quiet=False, plots=True) -> dict:
     """Build, run and summarise; returns the summary (also written to out_dir/summary.json).
-    A plant link that fails mid-run (`--plant pty`, the plant process died) ends the run: the
-    outputs of what ran are written, with the summary's "error", then the PlantLinkError is
-    raised."""
+    Nothing in `out_dir` is touched until every input is checked and the bench is built: a
+    refused run (ScenarioError) leaves an earlier run's outputs as they were. A plant link that
+    fails mid-run (`--plant pty`, the plant process died) or a plant that diverges ends the
+    run: the outputs of what ran are written, with the summary's "error", then the
+    PlantLinkError or PlantDiverged is raised."""
+    # everything is checked before --out is touched: the scenario, the overrides, every option
+    # and (by building the bench) every section; a refused run leaves the old outputs as they were
     scenario = load_scenario(scenario_name, overrides, duration_s=duration_s, seed=seed)
+    check_output_paths(out_dir, taps, vcd, outputs=OUTPUT_FILES, outputs_under={PLOTS_DIR: (".png",)})
     with configuration_errors():
         gps_kind = gps_source_kind(gps) if gps is not None else None     # (a missing file: refused)
     if gps_kind == "port" and not realtime:
         raise ScenarioError(f"--gps {gps}: a live receiver needs --realtime (virtual time would "
                             "run ahead of it); give a UBX file to replay in fast mode")
+    made = []       # the directories of --out this run made (removed again if it is refused)
+    try:
+        with configuration_errors():
+            pacer = Pacer(speed=speed) if realtime else None
+            peer_name = resolve_peer_name(peer, scenario)
+            if out_dir:                 # (a tap may be written into it)
+                made = make_directory(out_dir)
+            bench = build_bench(scenario, plant=plant, peer=make_peer(peer_name, scenario),
+                                taps=taps, vcd=vcd, gps=gps, make_board=make_board)
+    except BaseException:
+        remove_directories(made)
+        raise
+    log = truth = None
     if out_dir:
-        os.makedirs(out_dir, exist_ok=True)
-    log = None
-    with configuration_errors():
-        peer_name = resolve_peer_name(peer, scenario)
-        if out_dir:
-            clear_outputs(out_dir)      # a new run's files only (and its log, not appended to)
-        if out_dir and peer_name == "groundstation":
-            from protocol.log import LogWriter
-            log = LogWriter(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
         try:
-            bench = Bench(scenario, plant=plant, peer=make_peer(peer_name, scenario, log), taps=taps,
-                          vcd=vcd, gps=gps, make_board=make_board)
+            clear_outputs(out_dir)      # a new run's files only (and its log, not appended to)
+            if peer_name == "groundstation":
+                from protocol.log import LogWriter
+                log = LogWriter(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
+                # from the first instant, as if given to the core when it was made (the same bytes)
+                bench.peer.core.start_logging(log)
+            # streamed to truth.csv as the run goes (memory flat in the flight's length); last
+            truth = TruthRecord(bench.errors.references, path=os.path.join(out_dir, "truth.csv"))
         except BaseException:
+            discard_bench(bench)
             if log is not None:
                 log.close()
                 os.remove(partial_path(os.path.join(out_dir, FLIGHT_LOG)))
+            remove_directories(made)
             raise
-    truth = None
-    if out_dir:     # streamed to truth.csv as the run goes (memory flat in the flight's length)
-        truth = TruthRecord(bench.errors.references, path=os.path.join(out_dir, "truth.csv"))
         bench.lockstep.recorders.append(truth.record)
-    pacer = Pacer(speed=speed) if realtime else None
-    # Ctrl-C from here on stops the run at the next slice and still writes the outputs of what
-    # ran (a second one while they are written is ignored: they would be left half-written);
-    # before here it is a KeyboardInterrupt, one line and exit 130 from the command line
-    with stop_on_signals([]) as stopping:
+    # Ctrl-C or SIGTERM from here on stops the run at the next slice and still writes the
+    # outputs of what ran (a second one while they are written is ignored: they would be left
+    # half-written); before here Ctrl-C is a KeyboardInterrupt and SIGTERM cli.py's Terminated,
+    # one line and exit 130 or 143 from the command line
+    with stop_on_signals([], (signal.SIGINT, signal.SIGTERM)) as stopping:
         if not quiet:       # on stderr, so stdout stays the summary; a script can wait for it
             mode = f"real time, speed {speed:g}" if realtime else "fast"
             print(f"running {scenario.duration_s:g} s of virtual time ({mode}); Ctrl-C stops the run",
@@ -148,6 +181,8 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                 bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
             except PlantLinkError as e:     # the plant went away: what ran is still worth writing
                 failure = e
+            except FloatingPointError:      # the plant's state is no longer finite: likewise
+                failure = PlantDiverged(bench)
             wall_s = clock.now_s() - t0
             summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
             summary["interrupted"] = bool(stopping)
@@ -173,7 +208,7 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                   + (f" and {len(summary['outputs']['plots'])} plots in plots/"
                      if summary["outputs"]["plots"] else ""))
     if failure is not None:
-        raise failure           # after the outputs: the command line's one `error:` line, exit 1
+        raise failure           # after the outputs: the command line's one `error:` line, exit 1 or 3
     return summary
 
 

@@ -27,11 +27,13 @@ import signal
 import sys
 
 from .bench import Bench
+from .build import build_bench
 from .line import LineReceiver, LineSender
+from .output_paths import check_output_paths, make_directory, remove_directories
 from .pacer import Pacer, WallClock
 from .plant_driver import PlantLinkError
 from .pty_port import PtyPort
-from .run import configuration_errors, write_summary
+from .run import PlantDiverged, configuration_errors, write_summary
 from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
@@ -99,11 +101,20 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
                    make_board=None, stdout=None) -> dict:
     stdout = stdout or sys.stdout
     scenario = load_scenario(scenario_name, overrides, seed=seed)
-    with configuration_errors():
-        bench = Bench(scenario, plant=plant, ground="external", taps=taps, vcd=vcd, gps=gps,
-                      make_board=make_board)
+    check_output_paths(out_dir, taps, vcd, outputs=("summary.json",))
+    made = []       # the directories of --out made here (removed again if the run is refused)
+    try:
+        with configuration_errors():
+            pacer = Pacer(speed=speed, slice_s=slice_s)
+            if out_dir:             # (a tap may be written into it)
+                made = make_directory(out_dir)
+            bench = build_bench(scenario, plant=plant, ground="external", taps=taps, vcd=vcd,
+                                gps=gps, make_board=make_board)
+    except BaseException:
+        remove_directories(made)
+        raise
     ground = PtyGround(bench)
-    pacer = Pacer(speed=speed, slice_s=slice_s, wait=ground.wait)
+    pacer.wait = ground.wait
     bench.services.append(ground.service)     # (the --gps port's service is the bench's own)
     with stop_on_signals([], (signal.SIGINT, signal.SIGTERM)) as stopping:
         clock = WallClock()
@@ -116,6 +127,8 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
                 bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
             except PlantLinkError as e:     # the plant went away: summarise what ran, then say so
                 failure = e
+            except FloatingPointError:      # the plant diverged: likewise
+                failure = PlantDiverged(bench)
             summary = bench.summary(clock.now_s() - t0, "serve", pacer)
             summary["errors"].update(REFERENCES_NOTE)
             summary["ptys"] = ground.stats()

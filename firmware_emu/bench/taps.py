@@ -58,6 +58,13 @@ class Tap:
             self._f.write(data)
             self.bytes += len(data)
 
+    def discard(self) -> None:
+        """Close without writing: the partial file goes (a run refused before it began; close()
+        then does nothing)."""
+        if not self._f.closed:
+            self._f.close()
+            os.remove(partial_path(self.path))
+
     def close(self, cycle: int) -> None:
         if self._f.closed:
             return

@@ -232,11 +232,11 @@ def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path, plant):
 def test_ctrl_c_before_the_run_has_begun_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
     # the KeyboardInterrupt a Ctrl-C raises while the bench is still being built (or numpy is
     # still loading): no handler of the run's is in place yet
-    import firmware_emu.bench.run as run_module
+    import firmware_emu.bench.build as build_module
 
     def interrupted_build(*args, **kwargs):
         raise KeyboardInterrupt
-    monkeypatch.setattr(run_module, "Bench", interrupted_build)
+    monkeypatch.setattr(build_module, "Bench", interrupted_build)
     assert main(["run", "--scenario", "checkout", "--out", str(tmp_path / "o")]) == 130
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["airship-emu: interrupted before the run began"]
