@@ -10,11 +10,19 @@ import math
 import sys
 
 from plant.config import ScenarioError, named_scenarios
+from plant.config.bounds import check_step
 from plant.plant import DEFAULT_STEP_S
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line and exit 2 (the subcommands' parsers too)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} (see --help)\n")
+
+
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m plant", description="The tethered airship alone.")
+    ap = _Parser(prog="python -m plant", description="The tethered airship alone.")
     sub = ap.add_subparsers(dest="command", required=True)
     sim = sub.add_parser("simulate", help="fly a scenario and write the truth trajectory as CSV")
     sim.add_argument("--scenario", required=True, help="a named scenario or a TOML file")
@@ -43,9 +51,9 @@ def main(argv=None) -> int:
         return 0
     from plant.simulate import PlantDiverged, prepare, write_csv
     try:
-        for flag, value in (("--duration", args.duration), ("--step", args.step), ("--rate", args.rate)):
-            if value is not None and not (math.isfinite(value) and value > 0):
-                raise ScenarioError(f"{flag}: must be a finite number > 0, got {value:g}")
+        check_step("--step", args.step)         # bounds.py; --duration in prepare()
+        if not (math.isfinite(args.rate) and args.rate > 0):
+            raise ScenarioError(f"--rate: must be a finite number > 0, got {args.rate:g}")
         run = prepare(args.scenario, args.duration, args.seed, args.set, args.step)
         n = write_csv(run, args.csv, args.rate)
     except ScenarioError as e:

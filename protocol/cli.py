@@ -106,9 +106,15 @@ def decode_stream(kind: str, stream: BinaryIO, direction: str | None = None) -> 
     yield {"stats": stats}
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line and exit 2 (the subcommand's parser too)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} (see --help)\n")
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m protocol",
-                                 description="Decode captures of the rig's byte streams.")
+    ap = _Parser(prog="python -m protocol", description="Decode captures of the rig's byte streams.")
     sub = ap.add_subparsers(dest="command", required=True)
     dec = sub.add_parser("decode", help="print one JSON object per frame and a final stats object")
     dec.add_argument("kind", choices=("ubx", "link", "camera", "log", "plant"))

@@ -40,6 +40,20 @@ def _baud(text: str) -> int:
     return value
 
 
+MAX_STATUS_RATE_HZ = 100.0      # twice the fastest downlink packet (IMU, 50 Hz): more repeats itself
+
+
+def _status_rate(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is None or not 0 <= value <= MAX_STATUS_RATE_HZ:      # (nan fails both)
+        raise argparse.ArgumentTypeError(f"expected a rate 0..{MAX_STATUS_RATE_HZ:g} Hz (0: only "
+                                         f"on 'status'), got {text!r}")
+    return value
+
+
 def _run_parser() -> argparse.ArgumentParser:
     ap = _Parser(
         prog="airship-gs", description="The airship's ground station (thesis 4.2), live.",
@@ -63,7 +77,7 @@ def _run_parser() -> argparse.ArgumentParser:
     ap.add_argument("--headless", action="store_true",
                     help="no terminal UI: commands from --script or stdin, JSON lines on stdout")
     ap.add_argument("--script", metavar="FILE", help="headless: run these commands ('-' = stdin)")
-    ap.add_argument("--status-rate", type=float, default=0.0, metavar="HZ",
+    ap.add_argument("--status-rate", type=_status_rate, default=0.0, metavar="HZ",
                     help="headless: print a status JSON line this often (0 = only on 'status')")
     return ap
 
@@ -186,9 +200,8 @@ def run(argv: list[str]) -> int:
 
 
 def export(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="airship-gs export",
-                                 description="A flight log as four CSV files (IMU, GPS, camera, "
-                                             "control and motors).")
+    ap = _Parser(prog="airship-gs export",
+                 description="A flight log as four CSV files (IMU, GPS, camera, control and motors).")
     ap.add_argument("log", help="the flight log")
     ap.add_argument("--csv", required=True, metavar="DIR", help="folder for the CSV files")
     args = ap.parse_args(argv)
@@ -205,8 +218,7 @@ def export(argv: list[str]) -> int:
 
 
 def plot(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="airship-gs plot",
-                                 description="Thesis 4.3's graphs of a flight log, as PNG files.")
+    ap = _Parser(prog="airship-gs plot", description="Thesis 4.3's graphs of a flight log, as PNG files.")
     ap.add_argument("log", help="the flight log")
     ap.add_argument("--out", required=True, metavar="DIR", help="folder for the PNG files")
     args = ap.parse_args(argv)
