@@ -1,12 +1,14 @@
-"""Where a run will write (`--out`, `--tap STREAM=FILE`, `--vcd FILE`), checked before anything
-is written or removed, so a run refused for one of them leaves every file as it was.
+"""Where a run will write (`--out`, `--tap STREAM=FILE`, `--vcd FILE`, `--timeline FILE`),
+checked before anything is written or removed, so a run refused for one of them leaves every
+file as it was.
 
-    check_output_paths("out", {"radio-down": "down.bin"}, "mcu.vcd", outputs=OUTPUT_FILES)
+    check_output_paths("out", {"radio-down": "down.bin"}, "mcu.vcd", outputs=OUTPUT_FILES,
+                       files={"--timeline": "irq.json"})
 
 Each problem is one ScenarioError naming the option: a `--out` that is a file or cannot be made,
-a tap or VCD file that is a directory or whose directory is missing or not writable, and two options
-(or a tap and one of the run's own outputs in `--out`) naming the same file, which would leave
-neither complete.
+a tap, VCD or timeline file that is a directory or whose directory is missing or not writable,
+and two options (or a tap and one of the run's own outputs in `--out`) naming the same file,
+which would leave neither complete.
 """
 from __future__ import annotations
 
@@ -19,18 +21,21 @@ __all__ = ["check_output_paths", "make_directory", "remove_directories"]
 
 def check_output_paths(out_dir: str | None, taps: dict[str, str] | None = None,
                        vcd: str | None = None, *, outputs: tuple[str, ...] = (),
-                       outputs_under: dict[str, tuple[str, ...]] | None = None) -> None:
+                       outputs_under: dict[str, tuple[str, ...]] | None = None,
+                       files: dict[str, str | None] | None = None) -> None:
     """`outputs`: the names the run writes in `out_dir`; `outputs_under`: a subdirectory of
-    `out_dir` -> the endings of the files the run owns there (e.g. {"plots": (".png",)})."""
+    `out_dir` -> the endings of the files the run owns there (e.g. {"plots": (".png",)});
+    `files`: other single-file options, label -> path or None (e.g. {"--timeline": path})."""
     owner: dict[str, str] = {}
     if out_dir:
         _check_directory("--out", out_dir)
         for name in outputs:
             owner[os.path.realpath(os.path.join(out_dir, name))] = f"the run's {name} in --out"
-    files = [(f"--tap {stream}={path}", path) for stream, path in (taps or {}).items()]
-    if vcd is not None:
-        files.append((f"--vcd {vcd}", vcd))
-    for label, path in files:
+    paths = [(f"--tap {stream}={path}", path) for stream, path in (taps or {}).items()]
+    for label, path in (("--vcd", vcd), *(files or {}).items()):
+        if path is not None:
+            paths.append((f"{label} {path}", path))
+    for label, path in paths:
         _check_file(label, path, out_dir)
         key = os.path.realpath(path)
         if key in owner:

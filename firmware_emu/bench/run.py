@@ -117,7 +117,7 @@ def _json_default(v):
 
 def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=(), out_dir="out",
                  realtime=False, speed=1.0, taps=None, vcd=None, plant="inprocess", peer="auto",
-                 gps=None, make_board=None, quiet=False, plots=True) -> dict:
+                 gps=None, make_board=None, quiet=False, plots=True, timeline=None, trace=None) -> dict:
     """Build, run and summarise; returns the summary (also written to out_dir/summary.json).
     Nothing in `out_dir` is touched until every input is checked and the bench is built: a
     refused run (ScenarioError) leaves an earlier run's outputs as they were. A plant link that
@@ -127,7 +127,8 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
     # everything is checked before --out is touched: the scenario, the overrides, every option
     # and (by building the bench) every section; a refused run leaves the old outputs as they were
     scenario = load_scenario(scenario_name, overrides, duration_s=duration_s, seed=seed)
-    check_output_paths(out_dir, taps, vcd, outputs=OUTPUT_FILES, outputs_under={PLOTS_DIR: (".png",)})
+    check_output_paths(out_dir, taps, vcd, outputs=OUTPUT_FILES, outputs_under={PLOTS_DIR: (".png",)},
+                       files={"--timeline": timeline, "trace": trace})
     with configuration_errors():
         gps_kind = gps_source_kind(gps) if gps is not None else None     # (a missing file: refused)
     if gps_kind == "port" and not realtime:
@@ -141,7 +142,8 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
             if out_dir:                 # (a tap may be written into it)
                 made = make_directory(out_dir)
             bench = build_bench(scenario, plant=plant, peer=make_peer(peer_name, scenario),
-                                taps=taps, vcd=vcd, gps=gps, make_board=make_board)
+                                taps=taps, vcd=vcd, gps=gps, make_board=make_board,
+                                timeline=timeline, trace=trace)
     except BaseException:
         remove_directories(made)
         raise
