@@ -139,9 +139,9 @@ def _main(argv) -> int:
             print(f"{name:28s} {s.duration_s:7.0f} s  {s.description}")
         return 0
     from plant.config import ScenarioError
+    from plant.divergence import PlantDiverged
 
     from .bench.plant_driver import PlantLinkError
-    from .bench.run import PlantDiverged
     try:
         if args.command == "sweep":
             from .sweep.command import sweep_command
@@ -161,7 +161,7 @@ def _main(argv) -> int:
         print(f"error: {e}", file=sys.stderr)      # outputs of what ran are written by then)
         return 1
     except PlantDiverged as e:      # likewise, after the outputs
-        print(f"error: {e}", file=sys.stderr)
+        print(f"error: {e}; the outputs hold the flight before t = {e.t_s:.3f} s", file=sys.stderr)
         return EXIT_DIVERGED
 
 

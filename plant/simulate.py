@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from plant.config import ScenarioError, load_scenario, plant_from_scenario, thrust_from_table
 from plant.config.bounds import check_duration
+from plant.divergence import PlantDiverged, is_physical
 from plant.plant import DEFAULT_STEP_S, Plant
 
 COLUMNS = ["t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "u_mps", "v_mps", "w_mps",
@@ -20,21 +21,6 @@ PLANT_TABLES = {"airship", "tether", "wind", "initial", "thrust"}
 OWNED_ELSEWHERE = {"gondola", "gps", "compass", "sensors", "motors", "radio", "camera", "faults",
                    "groundstation", "bench", "summary"}
 OWNED_ELSEWHERE_ARRAYS = {"operator", "script"}     # [[operator]], [[script]]: arrays of tables
-
-
-# Chapter 2's aerodynamics are incompressible: a body speed, or a hull-tip speed |omega| L/2,
-# beyond the speed of sound is no flight of this model but a numerical divergence.
-SPEED_OF_SOUND_MPS = 340.0
-LARGEST_STABLE_STEP_S = 0.5     # measured over every named scenario (docs/plant.md "The integrator and its step")
-
-
-class PlantDiverged(FloatingPointError):
-    """The run blew up: its state is not finite or not physical (SPEED_OF_SOUND_MPS)."""
-
-    def __init__(self, t_s: float, step_s: float):
-        self.t_s, self.step_s = t_s, step_s
-        super().__init__(f"plant diverged at t = {t_s:.3f} s with a {step_s:g} s step; reduce --step "
-                         f"(every named scenario is stable up to {LARGEST_STABLE_STEP_S:g} s, docs/plant.md)")
 
 
 @dataclass
@@ -94,7 +80,7 @@ def trajectory(run: Run, rate_hz: float):
 
 def _rows(run: Run, k: int):
     p = run.plant
-    tip_m = 0.5 * p.params.airship.length_m
+    length_m = p.params.airship.length_m
     changes = thrust_changes(run.thrust, p.step_s)
     n_end = math.floor(run.duration_s / p.step_s + 1e-9)
     n = 0
@@ -103,9 +89,7 @@ def _rows(run: Run, k: int):
     while True:
         if n % k == 0:
             tr = p.truth()
-            u, v, w = tr.velocity_body_mps
-            if not (math.sqrt(u * u + v * v + w * w) < SPEED_OF_SOUND_MPS
-                    and max(map(abs, tr.rates_body_rps)) * tip_m < SPEED_OF_SOUND_MPS):
+            if not is_physical(tr, length_m):
                 raise PlantDiverged(tr.t_s, p.step_s)
             yield [tr.t_s, *tr.position_ned_m, math.degrees(tr.roll_rad), math.degrees(tr.pitch_rad),
                    tr.heading_deg, *tr.velocity_body_mps, *tr.rates_body_rps, tr.tether_tension_n,

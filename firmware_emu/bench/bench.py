@@ -118,7 +118,7 @@ class Bench:
             raise ValueError(f"--plant: expected one of {', '.join(PLANT_MODES)}, got {plant!r}")
         self.scenario = scenario
         self.params = bench_params_from_table(scenario.section("bench"))
-        plant_from_scenario(scenario.data, scenario.seed)    # the plant's sections, checked here
+        plant_setup = plant_from_scenario(scenario.data, scenario.seed)    # the plant's sections, checked here
         #                                                       whichever process will fly them
         self.mcu = MCU(Clock(wiring.CRYSTAL_HZ, wiring.PLL))
         fcy = self.fcy_hz = self.mcu.fcy_hz
@@ -197,7 +197,8 @@ class Bench:
         self.plant = (InProcessPlant(scenario, self.params.plant_step_s) if plant == "inprocess"
                       else PtyPlant(scenario, self.params.plant_step_s))
         self.lockstep = Lockstep(self.mcu.sched, fcy, self.plant, self.params.plant_step_s,
-                                 self.feed, self.board.thrust_n)
+                                 self.feed, self.board.thrust_n,
+                                 hull_length_m=plant_setup.params.airship.length_m)
         self.lockstep.recorders.append(self.errors.record)
         self.services: list[Callable[[int], None]] = []     # run at every pacer slice (I/O)
         if self.gps_port is not None:      # a live receiver is read at every slice, in any paced mode

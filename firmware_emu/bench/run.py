@@ -34,6 +34,7 @@ import sys
 
 from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import ScenarioError
+from plant.divergence import PlantDiverged
 
 from .build import build_bench, discard_bench
 from .hil_gps import gps_source_kind
@@ -46,7 +47,7 @@ from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
-           "PlantDiverged",
+           "as_diverged",
            "clear_outputs", "FLIGHT_LOG", "OUTPUT_FILES"]
 
 FLIGHT_LOG = "flight.log"
@@ -87,17 +88,14 @@ def configuration_errors():
         raise ScenarioError(str(e)) from None
 
 
-class PlantDiverged(RuntimeError):
-    """The in-process plant's state stopped being finite mid-run: values the scenario allows
-    (within their bounds) that a fixed-step RK4 at bench.plant_step_s cannot fly. The outputs
-    of what ran are written, then this is raised: one line, exit 3, as `python -m plant
-    simulate` says it (with --plant pty the plant process reports it: exit 1, a plant error)."""
-
-    def __init__(self, bench):
-        self.t_s = bench.now_s
-        super().__init__(f"plant diverged at t = {self.t_s:.3f} s (its state is not finite) with a "
-                         f"{bench.params.plant_step_s:g} s step: check the scenario's values or "
-                         "reduce bench.plant_step_s; the outputs hold the flight before it")
+def as_diverged(e: FloatingPointError, bench) -> PlantDiverged:
+    """A plant that stopped being one mid-run as plant.divergence.PlantDiverged: the lockstep's
+    own (a state past the speed of sound), or the in-process plant's non-finite state
+    (FloatingPointError) dated at the bench's instant. The run then writes the outputs of what
+    ran and raises it: one line, exit 3, as `python -m plant simulate` says it."""
+    if isinstance(e, PlantDiverged):
+        return e
+    return PlantDiverged(bench.now_s, bench.params.plant_step_s, "bench.plant_step_s")
 
 
 def write_summary(summary: dict, out_dir: str) -> str:
@@ -183,8 +181,8 @@ def run_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=()
                 bench.run(scenario.duration_s, pacer=pacer, stop=lambda: bool(stopping))
             except PlantLinkError as e:     # the plant went away: what ran is still worth writing
                 failure = e
-            except FloatingPointError:      # the plant's state is no longer finite: likewise
-                failure = PlantDiverged(bench)
+            except FloatingPointError as e:     # the plant diverged: likewise
+                failure = as_diverged(e, bench)
             wall_s = clock.now_s() - t0
             summary = bench.summary(wall_s, "realtime" if realtime else "fast", pacer)
             summary["interrupted"] = bool(stopping)

@@ -33,7 +33,7 @@ from .output_paths import check_output_paths, make_directory, remove_directories
 from .pacer import Pacer, WallClock
 from .plant_driver import PlantLinkError
 from .pty_port import PtyPort
-from .run import PlantDiverged, configuration_errors, write_summary
+from .run import as_diverged, configuration_errors, write_summary
 from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
@@ -127,8 +127,8 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
                 bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
             except PlantLinkError as e:     # the plant went away: summarise what ran, then say so
                 failure = e
-            except FloatingPointError:      # the plant diverged: likewise
-                failure = PlantDiverged(bench)
+            except FloatingPointError as e:     # the plant diverged: likewise
+                failure = as_diverged(e, bench)
             summary = bench.summary(clock.now_s() - t0, "serve", pacer)
             summary["errors"].update(REFERENCES_NOTE)
             summary["ptys"] = ground.stats()
