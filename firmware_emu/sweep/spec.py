@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 
 from plant.config import ScenarioError
+from plant.config.bounds import check_duration
 
 from .metrics import NUMERIC_METRICS
 
@@ -350,7 +351,7 @@ def parse_spec(data: dict, *, base_dir: pathlib.Path | None = None,
         raise SpecError(f"scenario: expected a string, got {data['scenario']!r}")
     scenario_path = _scenario_file(data["scenario"], base_dir)
     base = load_scenario(str(scenario_path))          # the scenario's own errors, as run gives them
-    duration = float(_number("duration_s", data.get("duration_s", base.duration_s), positive=True))
+    duration = check_duration("duration_s", data.get("duration_s", base.duration_s))   # (a day at most)
     seeds = data.get("seeds", [base.seed])
     if not isinstance(seeds, list) or not seeds:
         raise SpecError(f"seeds: expected a non-empty list of integers, got {seeds!r}")

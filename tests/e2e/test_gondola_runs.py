@@ -229,6 +229,68 @@ def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path, plant):
     assert s["plant"]["driver"] == plant
 
 
+def test_sigterm_stops_a_run_as_ctrl_c_does_and_the_log_is_whole(tmp_path):
+    """Item 7: SIGTERM (what a service manager or `kill` sends) to the process alone, once the
+    run has begun: the outputs of what ran are written, exit 0, and the flight log reads to its
+    end, no record cut off."""
+    from protocol.log import read_log
+    p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario",
+                          "thesis-heading-step-50", "--duration", "600", "--out", str(tmp_path),
+                          "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        ready = p.stderr.readline()
+        assert "running 600 s of virtual time (fast)" in ready, ready
+        time.sleep(0.5)     # into the run; how far it got does not matter (any 0 <= t < 600 s)
+        p.send_signal(signal.SIGTERM)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 0, err
+    assert err == "", "no traceback, nothing but the readiness line"
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["interrupted"] is True and 0 <= s["simulated_s"] < 600
+    records, report = read_log(tmp_path / "flight.log")
+    assert report["header"] == "ok" and report["tail_bytes"] == 0 and report["gaps"] == []
+    assert report["checksum_errors"] == 0 and report["length_errors"] == 0
+    assert records and records[-1].t_us <= s["simulated_s"] * 1e6 + 1
+    assert (tmp_path / "imu.csv").stat().st_size > 0 and (tmp_path / "truth.csv").stat().st_size > 0
+    assert not [f for f in os.listdir(tmp_path) if f.endswith(".partial")]
+
+
+def test_sigterm_before_the_run_has_begun_prints_one_line_and_exits_143(tmp_path, monkeypatch, capsys):
+    # what cli.py's SIGTERM handler raises while the bench is still being built (the handler
+    # itself is exercised by the subprocess above once the run's own is in place)
+    import firmware_emu.bench.build as build_module
+    from firmware_emu.cli import Terminated
+
+    def terminated_build(*args, **kwargs):
+        raise Terminated
+    monkeypatch.setattr(build_module, "Bench", terminated_build)
+    assert main(["run", "--scenario", "checkout", "--out", str(tmp_path / "o")]) == 143
+    assert capsys.readouterr().err.strip().splitlines() == ["airship-emu: terminated before the run began"]
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("plant", ["inprocess", "pty"])
+def test_a_plant_that_diverges_is_one_line_exit_3_after_the_outputs(tmp_path, capsys, plant):
+    """Item 3: values within their bounds that a 1 s step cannot fly (a 100 m/s wind): the run
+    ends at the first sample past the speed of sound (plant/divergence.py), before the devices
+    fed from it see an absurd speed, and says so in one line after writing what ran."""
+    out = tmp_path / "o"
+    rc = main(["run", "--scenario", "checkout", "--duration", "10", "--out", str(out), "--quiet",
+               "--plant", plant, "--set", "bench.plant_step_s=1", "--set", "wind.speed_mps=100"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 3
+    assert err == ["error: plant diverged at t = 1.000 s with a 1 s step; reduce bench.plant_step_s "
+                   "(every named scenario is stable up to 0.5 s, docs/plant.md); the outputs hold "
+                   "the flight before t = 1.000 s"]
+    s = json.loads((out / "summary.json").read_text())
+    assert s["error"].startswith("plant diverged at t = 1.000 s") and s["simulated_s"] < 1.0 + 1e-9
+    assert (out / "truth.csv").exists()
+
+
 def test_ctrl_c_before_the_run_has_begun_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
     # the KeyboardInterrupt a Ctrl-C raises while the bench is still being built (or numpy is
     # still loading): no handler of the run's is in place yet
