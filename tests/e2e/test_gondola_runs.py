@@ -203,25 +203,31 @@ def test_a_realtime_run_gives_the_bytes_of_a_fast_run(tmp_path):
     assert s2["wall_s"] >= 2.0 / 3.0 * 0.95, "it waited for the wall clock (5 % for timer slack)"
 
 
-@pytest.mark.parametrize("plant", ["inprocess", "pty"])
-def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path, plant):
-    """As a terminal's Ctrl-C: SIGINT to the whole process group, once the run has said it is
-    running (its stderr line), however long the start-up took."""
-    p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario", "checkout",
-                          "--duration", "600", "--out", str(tmp_path), "--plant", plant],
+def _signal_a_run(args, send):
+    """`airship-emu run ARGS --duration 600` in its own session, `send(process)` once it has
+    said it is running (its stderr line), however long the start-up took; (status, out, err)."""
+    p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--duration", "600", *args],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True)
     try:
         ready = p.stderr.readline()         # blocks until the run has begun (or the process ended)
         assert "running 600 s of virtual time (fast); Ctrl-C stops the run" in ready, ready
         time.sleep(0.5)     # into the run; how far it got does not matter (any 0 <= t < 600 s)
-        os.killpg(p.pid, signal.SIGINT)
+        send(p)
         out, err = p.communicate(timeout=60)
     finally:
         if p.poll() is None:
             p.kill()
             p.communicate()
-    assert p.returncode == 0, err
+    return p.returncode, out, err
+
+
+@pytest.mark.parametrize("plant", ["inprocess", "pty"])
+def test_ctrl_c_stops_a_fast_run_and_still_writes_its_summary(tmp_path, plant):
+    """As a terminal's Ctrl-C: SIGINT to the whole process group."""
+    rc, out, err = _signal_a_run(["--scenario", "checkout", "--out", str(tmp_path), "--plant", plant],
+                                 lambda p: os.killpg(p.pid, signal.SIGINT))
+    assert rc == 0, err
     assert err == "", "no traceback, nothing but the readiness line"
     assert "checkout:" in out and "simulated" in out, "the terminal summary was printed"
     s = json.loads((tmp_path / "summary.json").read_text())
@@ -234,20 +240,9 @@ def test_sigterm_stops_a_run_as_ctrl_c_does_and_the_log_is_whole(tmp_path):
     run has begun: the outputs of what ran are written, exit 0, and the flight log reads to its
     end, no record cut off."""
     from protocol.log import read_log
-    p = subprocess.Popen([sys.executable, "-m", "firmware_emu", "run", "--scenario",
-                          "thesis-heading-step-50", "--duration", "600", "--out", str(tmp_path),
-                          "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        ready = p.stderr.readline()
-        assert "running 600 s of virtual time (fast)" in ready, ready
-        time.sleep(0.5)     # into the run; how far it got does not matter (any 0 <= t < 600 s)
-        p.send_signal(signal.SIGTERM)
-        out, err = p.communicate(timeout=60)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.communicate()
-    assert p.returncode == 0, err
+    rc, out, err = _signal_a_run(["--scenario", "thesis-heading-step-50", "--out", str(tmp_path),
+                                  "--no-plots"], lambda p: p.send_signal(signal.SIGTERM))
+    assert rc == 0, err
     assert err == "", "no traceback, nothing but the readiness line"
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["interrupted"] is True and 0 <= s["simulated_s"] < 600
