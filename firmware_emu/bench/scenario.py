@@ -104,12 +104,11 @@ def scenario_from_dict(data: dict, *, duration_s: float | None = None, seed: int
     description = data.get("description", "")
     if not isinstance(description, str):
         raise ScenarioError(f"description: expected a string, got {_describe(description)}")
-    if duration_s is None:
-        duration_s = data.get("duration_s", 60.0)
-        label = "duration_s"
-    else:
-        label = "--duration"
-    duration_s = check_duration(label, duration_s)      # > 0, at most a day (plant.config.bounds)
+    # the file's duration_s is checked even when --duration replaces it (as `plant simulate`
+    # does: a bad file is a bad file); each > 0 and at most a day (plant.config.bounds)
+    file_duration_s = check_duration("duration_s", data.get("duration_s", 60.0))
+    duration_s = (file_duration_s if duration_s is None
+                  else check_duration("--duration", duration_s))
     label = "seed" if seed is None else "--seed"
     if seed is None:
         seed = data.get("seed", 0)

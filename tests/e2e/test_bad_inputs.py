@@ -190,6 +190,8 @@ CASES = [
      2, r"^airship-emu run: argument --duration: invalid float value: 'abc'"),
     ("run duration_s 1e15", "emu", ["run", "--scenario", S, "--out", "{d}/out", "--set", "duration_s=1e15"],
      2, "^error: duration_s: " + DAY + r"1e\+15$"),
+    ("run duration_s 1e15 with --duration", "emu", RUN + ["--set", "duration_s=1e15"],
+     2, "^error: duration_s: " + DAY + r"1e\+15$"),
     ("run duration_s 0", "emu", ["run", "--scenario", S, "--out", "{d}/out", "--set", "duration_s=0"],
      2, "^error: duration_s: " + DAY + "0$"),
     ("run duration_s a string", "emu", ["run", "--scenario", S, "--out", "{d}/out", "--set", 'duration_s="long"'],
