@@ -9,6 +9,8 @@
     airship-emu scenarios
     airship-emu sweep SPEC.toml|--builtin NAME [--out DIR] [--workers N | --scheduler ADDRESS]
                     [--resume] [--quiet]                       (docs/sweeps.md)
+    airship-emu faults [--scenario BASE] [--only TARGET,...] [--out DIR] [--jobs N]
+                    [--matrix FILE.toml] [--duration S] [--seed N] [--set ...]   (docs/faults.md)
 
 A bad scenario or argument prints one line on stderr, `error: <field>: <problem>` (or
 `airship-emu run: <argparse's problem>` for a malformed command line), and exits 2, before
@@ -114,6 +116,8 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("scenarios", help="list the built-in scenarios")
     from .sweep.command import add_sweep_parser
     add_sweep_parser(sub)
+    from .campaign.command import add_faults_parser
+    add_faults_parser(sub)
     return ap
 
 
@@ -153,6 +157,10 @@ def _main(argv) -> int:
             from .sweep.command import sweep_command
             with _sigterm(signal.SIG_DFL):      # as before: its worker processes must not inherit
                 return sweep_command(args)      # a handler that raises
+        if args.command == "faults":
+            from .campaign.command import faults_command
+            with _sigterm(signal.SIG_DFL):      # likewise (--jobs N worker processes)
+                return faults_command(args)
         return _fly(args)
     except ScenarioError as e:      # anything wrong with what was asked (not a crash mid-run)
         print(f"error: {e}", file=sys.stderr)

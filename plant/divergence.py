@@ -17,7 +17,7 @@ import math
 __all__ = ["SPEED_OF_SOUND_MPS", "LARGEST_STABLE_STEP_S", "PlantDiverged", "is_physical"]
 
 SPEED_OF_SOUND_MPS = 340.0
-LARGEST_STABLE_STEP_S = 0.5     # measured over every named scenario (docs/plant.md "The integrator and its step")
+LARGEST_STABLE_STEP_S = 0.45    # measured over every named scenario (docs/plant.md "The integrator and its step")
 
 
 class PlantDiverged(FloatingPointError):

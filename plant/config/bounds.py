@@ -13,7 +13,7 @@ a traceback from inside the physics. Why each is where it is:
   below a double's rounding of the position; smaller steps buy nothing but time.
 - MAX_STEP_S, 1 s: the ground station's slowest sample (the Ts = 1.0 s heading controller,
   thesis eq 5.13): a plant moving in coarser steps than that is no plant for a closed loop. It is
-  twice the largest step at which every named scenario runs to its end (0.5 s, measured,
+  over twice the largest step at which every named scenario runs to its end (0.45 s, measured,
   docs/plant.md); between the two a step may diverge, which the run says (exit 3).
 - MAX_WIND_MPS, 113 m/s: no surface wind faster has been measured (the WMO's record gust,
   113.3 m/s, Barrow Island, 10 April 1996). A wind beyond it is not a wind; one within it can

@@ -1,10 +1,10 @@
 """Bad input loses nothing (issue 11): a table of bad inputs to every command of the rig.
 
-Each case runs a command in this process (airship-emu run, serve, sweep; python -m plant
+Each case runs a command in this process (airship-emu run, serve, sweep, faults; python -m plant
 simulate, serve; airship-gs, export, plot; python -m protocol decode) in a folder holding the
 outputs of earlier runs: an airship-emu `--out` (summary.json, the flight log, truth and the
-ground station's CSV files, plots, a tap and a VCD beside them), a sweep's results, a plant
-CSV, an export's CSV folder. Each must print exactly one line on stderr naming the option or
+ground station's CSV files, plots, a tap and a VCD beside them), a sweep's and a fault
+campaign's results, a plant CSV, an export's CSV folder. Each must print exactly one line on stderr naming the option or
 field and the problem, exit with the status in the table, and leave every earlier file byte
 for byte as it was, with nothing added or taken away (no directory made, no `.partial` file
 left behind). Everything here is refused before a run begins, so the table is fast: the slowest
@@ -33,6 +33,7 @@ EARLIER = {
     "mcu.vcd": b"$date earlier $end\n",
     "sweep/results.csv": b"key,held\nabc,true\n",
     "sweep/rows.jsonl": b'{"key": "abc"}\n',
+    "faults/results.csv": b"target,held\nradio-down,true\n",
     "sim.csv": b"t_s,x_m\n0.0,0.0\n",
     "csv/imu.csv": b"t [s]\n0.0\n",
 }
@@ -60,6 +61,7 @@ RUNC = ["run", "--scenario", C, "--out", "{d}/out", "--duration", "1", "--quiet"
 SERVE = ["serve", "--scenario", S, "--out", "{d}/out", "--duration", "0.2"]
 SIM = ["simulate", "--scenario", "thesis-sim1", "--csv", "{d}/sim.csv", "--duration", "1"]
 SWEEP = ["sweep", "--out", "{d}/sweep", "--quiet", "--workers", "1"]
+FAULTS = ["faults", "--out", "{d}/faults", "--quiet", "--duration", "1", "--only", "radio-down", "--jobs", "1"]
 GS = ["--radio", "loop://", "--headless", "--log", "{d}/out/flight.log"]
 
 SPEED = r"--speed: must be a finite number >= 0.001 and <= 1000 \(virtual seconds per wall second\), got "
@@ -269,6 +271,18 @@ CASES = [
      2, r'^error: axes."wind.speed_mps" = 1e\+300: ' + WIND + r"1e\+300$"),
     ("sweep latency axis 1e9", "emu", SWEEP + ["{i}/latency.toml"],
      2, r'^error: axes."radio.latency_s" = 1000000000.0: radio.' + LATENCY),
+    # -- airship-emu faults (the fault campaign) -------------------------------------------------
+    ("faults --jobs 0", "emu", FAULTS + ["--jobs", "0"], 2, r"^error: --jobs: must be >= 1, got 0$"),
+    ("faults --duration 1e300", "emu", FAULTS + ["--duration", "1e300"], 2, "^error: --duration: " + DAY + r"1e\+300$"),
+    ("faults --only unknown", "emu", FAULTS + ["--only", "bogus"],
+     2, r"^error: --only: unknown target 'bogus' \(this board's targets: "),
+    ("faults --matrix missing", "emu", FAULTS + ["--matrix", "{d}/nope.toml"],
+     2, r"^error: --matrix .*nope.toml: No such file or directory$"),
+    ("faults radio.latency_s", "emu", FAULTS + ["--set", "radio.latency_s=1e9"], 2, "^error: radio." + LATENCY),
+    ("faults compass.i2c_address7", "emu", FAULTS + ["--set", "compass.i2c_address7=200"],
+     2, r"^error: compass.i2c_address7: must be a 7-bit address, got 200$"),
+    ("faults scenario unknown", "emu", FAULTS + ["--scenario", "no-such"],
+     2, r"^error: scenario: no file or built-in scenario 'no-such'"),
     # -- python -m plant -----------------------------------------------------------------------
     ("plant --step 1e9", "plant", SIM + ["--step", "1e9"], 2, r"^error: --step: must be >= 0.0001 and <= 1 s, got 1e\+09$"),
     ("plant --step 0", "plant", SIM + ["--step", "0"], 2, r"^error: --step: must be >= 0.0001 and <= 1 s, got 0$"),
@@ -346,7 +360,7 @@ def test_the_table_has_at_least_100_cases_over_every_command():
     assert len({c[0] for c in CASES}) == len(CASES), "case ids are unique"
     assert {c[1] for c in CASES} == {"emu", "plant", "gs", "protocol"}
     emu = {c[2][0] for c in CASES if c[1] == "emu"}
-    assert {"run", "serve", "sweep"} <= emu
+    assert {"run", "serve", "sweep", "faults"} <= emu
 
 
 @pytest.mark.parametrize("case, command, argv, status, line", CASES, ids=[c[0] for c in CASES])

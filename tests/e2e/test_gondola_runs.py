@@ -279,7 +279,7 @@ def test_a_plant_that_diverges_is_one_line_exit_3_after_the_outputs(tmp_path, ca
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 3
     assert err == ["error: plant diverged at t = 1.000 s with a 1 s step; reduce bench.plant_step_s "
-                   "(every named scenario is stable up to 0.5 s, docs/plant.md); the outputs hold "
+                   "(every named scenario is stable up to 0.45 s, docs/plant.md); the outputs hold "
                    "the flight before t = 1.000 s"]
     s = json.loads((out / "summary.json").read_text())
     assert s["error"].startswith("plant diverged at t = 1.000 s") and s["simulated_s"] < 1.0 + 1e-9
