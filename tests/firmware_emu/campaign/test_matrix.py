@@ -102,8 +102,8 @@ def test_only_filters_by_target_and_refuses_an_unknown_one():
 
 @pytest.mark.parametrize("argv, message", [
     (["--jobs", "0"], "error: --jobs: must be >= 1, got 0"),
-    (["--duration", "-3"], "error: --duration: must be > 0 and finite, got -3.0"),
-    (["--duration", "inf"], "error: --duration: must be > 0 and finite, got inf"),
+    (["--duration", "-3"], "error: --duration: must be > 0 and <= 86400 s (one day), got -3"),
+    (["--duration", "inf"], "error: --duration: must be > 0 and <= 86400 s (one day), got inf"),
     (["--only", "gps-sideways"], "error: --only: unknown target 'gps-sideways'"),
     (["--matrix", "MISSING.toml"], "error: --matrix MISSING.toml: No such file or directory"),
     (["--scenario", "checkout"], "error: --scenario checkout: a campaign's base needs the ground station"),
