@@ -30,12 +30,14 @@ import sys
 from plant.config import ScenarioError
 
 from .bench import Bench
+from .build import build_bench
 from .line import LineReceiver, LineSender
+from .output_paths import check_output_paths, make_directory, remove_directories
 from .pacer import Pacer, WallClock
 from .plant_driver import PlantLinkError
 from .port_disconnects import DisconnectSchedule
 from .pty_port import PtyPort
-from .run import configuration_errors, write_summary
+from .run import as_diverged, configuration_errors, write_summary
 from .scenario import load_scenario
 from .stop_signals import stop_on_signals
 
@@ -124,7 +126,7 @@ def check_links(links_dir, disconnects) -> None:
         path = os.path.join(links_dir, name)
         if os.path.lexists(path) and not os.path.islink(path):
             raise ScenarioError(f"--links {links_dir}: {path} exists and is not a symlink (not replaced)")
-    os.makedirs(links_dir, exist_ok=True)
+    # (the folder is made by serve_scenario once everything else is checked too)
 
 
 def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=(), out_dir=None,
@@ -133,11 +135,22 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
     stdout = stdout or sys.stdout
     check_links(links_dir, disconnects)
     scenario = load_scenario(scenario_name, overrides, seed=seed)
-    with configuration_errors():
-        bench = Bench(scenario, plant=plant, ground="external", taps=taps, vcd=vcd, gps=gps,
-                      make_board=make_board)
+    check_output_paths(out_dir, taps, vcd, outputs=("summary.json",))
+    made = []       # the directories of --out made here (removed again if the run is refused)
+    try:
+        with configuration_errors():
+            pacer = Pacer(speed=speed, slice_s=slice_s)
+            if out_dir:             # (a tap may be written into it)
+                made = make_directory(out_dir)
+            bench = build_bench(scenario, plant=plant, ground="external", taps=taps, vcd=vcd,
+                                gps=gps, make_board=make_board)
+            if links_dir:
+                made += make_directory(links_dir)
+    except BaseException:
+        remove_directories(made)
+        raise
     ground = PtyGround(bench, links_dir=links_dir, disconnects=disconnects)
-    pacer = Pacer(speed=speed, slice_s=slice_s, wait=ground.wait)
+    pacer.wait = ground.wait
     bench.services.append(ground.service)     # (the --gps port's service is the bench's own)
     with stop_on_signals([], (signal.SIGINT, signal.SIGTERM)) as stopping:
         clock = WallClock()
@@ -150,6 +163,8 @@ def serve_scenario(scenario_name: str, *, duration_s=None, seed=None, overrides=
                 bench.run(duration_s, pacer=pacer, stop=lambda: bool(stopping))
             except PlantLinkError as e:     # the plant went away: summarise what ran, then say so
                 failure = e
+            except FloatingPointError as e:     # the plant diverged: likewise
+                failure = as_diverged(e, bench)
             summary = bench.summary(clock.now_s() - t0, "serve", pacer)
             summary["errors"].update(REFERENCES_NOTE)
             summary["ptys"] = ground.stats()

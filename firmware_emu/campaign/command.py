@@ -39,10 +39,11 @@ def faults_command(args) -> int:
     from ..sweep.engine import default_workers
     from .matrix import MatrixError, builtin_matrix_paths, load_matrix, select_targets
     from .runner import DEFAULT_BASE, CampaignFailure, run_campaign
+    from plant.config.bounds import check_duration
     if args.jobs is not None and args.jobs < 1:
         raise MatrixError(f"--jobs: must be >= 1, got {args.jobs}")
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        raise MatrixError(f"--duration: must be > 0 and finite, got {args.duration}")
+    if args.duration is not None:
+        check_duration("--duration", args.duration)     # > 0, at most a day (plant.config.bounds)
     rows = load_matrix(args.matrix if args.matrix else builtin_matrix_paths())
     rows = select_targets(rows, args.only, GondolaBoard.fault_targets)
     if not rows:
