@@ -6,7 +6,8 @@ import math
 from dataclasses import dataclass
 
 from plant.config import ScenarioError, load_scenario, plant_from_scenario, thrust_from_table
-from plant.config.fields import check_number
+from plant.config.bounds import check_duration
+from plant.divergence import PlantDiverged, is_physical
 from plant.plant import DEFAULT_STEP_S, Plant
 
 COLUMNS = ["t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "u_mps", "v_mps", "w_mps",
@@ -20,21 +21,6 @@ PLANT_TABLES = {"airship", "tether", "wind", "initial", "thrust"}
 OWNED_ELSEWHERE = {"gondola", "gps", "compass", "sensors", "motors", "radio", "camera", "faults",
                    "groundstation", "bench", "summary"}
 OWNED_ELSEWHERE_ARRAYS = {"operator", "script"}     # [[operator]], [[script]]: arrays of tables
-
-
-# Chapter 2's aerodynamics are incompressible: a body speed, or a hull-tip speed |omega| L/2,
-# beyond the speed of sound is no flight of this model but a numerical divergence.
-SPEED_OF_SOUND_MPS = 340.0
-LARGEST_STABLE_STEP_S = 0.45    # measured over every named scenario (docs/plant.md "The integrator and its step")
-
-
-class PlantDiverged(FloatingPointError):
-    """The run blew up: its state is not finite or not physical (SPEED_OF_SOUND_MPS)."""
-
-    def __init__(self, t_s: float, step_s: float):
-        self.t_s, self.step_s = t_s, step_s
-        super().__init__(f"plant diverged at t = {t_s:.3f} s with a {step_s:g} s step; reduce --step "
-                         f"(every named scenario is stable up to {LARGEST_STABLE_STEP_S:g} s, docs/plant.md)")
 
 
 @dataclass
@@ -61,13 +47,9 @@ def prepare(scenario: str, duration_s: float | None = None, seed: int | None = N
             raise ScenarioError(f"{key}: unknown top-level key (known: {', '.join(sorted(TOP_LEVEL))})")
     setup = plant_from_scenario(data, seed)
     # the file's duration_s is checked even when --duration replaces it: a bad file is a bad file
-    scenario_duration_s = check_number("duration_s", data.get("duration_s", 60.0))
-    if not scenario_duration_s > 0:
-        raise ScenarioError(f"duration_s: must be > 0, got {scenario_duration_s:g}")
-    if duration_s is None:
-        duration_s = scenario_duration_s
-    if not (math.isfinite(duration_s) and duration_s > 0):
-        raise ScenarioError(f"duration_s: must be a finite number > 0, got {duration_s:g}")
+    scenario_duration_s = check_duration("duration_s", data.get("duration_s", 60.0))
+    duration_s = (scenario_duration_s if duration_s is None
+                  else check_duration("--duration", duration_s))     # (bounds.py: one day)
     thrust = thrust_from_table(data.get("thrust", {}), setup.params.airship.motor_yaw_arm_m)
     plant = Plant(setup.params, setup.wind, setup.initial, step_s=step_s)
     return Run(plant, thrust, duration_s, data.get("name", scenario))
@@ -98,7 +80,7 @@ def trajectory(run: Run, rate_hz: float):
 
 def _rows(run: Run, k: int):
     p = run.plant
-    tip_m = 0.5 * p.params.airship.length_m
+    length_m = p.params.airship.length_m
     changes = thrust_changes(run.thrust, p.step_s)
     n_end = math.floor(run.duration_s / p.step_s + 1e-9)
     n = 0
@@ -107,9 +89,7 @@ def _rows(run: Run, k: int):
     while True:
         if n % k == 0:
             tr = p.truth()
-            u, v, w = tr.velocity_body_mps
-            if not (math.sqrt(u * u + v * v + w * w) < SPEED_OF_SOUND_MPS
-                    and max(map(abs, tr.rates_body_rps)) * tip_m < SPEED_OF_SOUND_MPS):
+            if not is_physical(tr, length_m):
                 raise PlantDiverged(tr.t_s, p.step_s)
             yield [tr.t_s, *tr.position_ned_m, math.degrees(tr.roll_rad), math.degrees(tr.pitch_rad),
                    tr.heading_deg, *tr.velocity_body_mps, *tr.rates_body_rps, tr.tether_tension_n,

@@ -9,12 +9,12 @@ firmware, `[bench]`, `[faults]` and `[[script]]` here). Every error is a one-lin
 """
 from __future__ import annotations
 
-import math
 import pathlib
 import zlib
 from dataclasses import dataclass, field
 
 from plant.config import ScenarioError, apply_overrides
+from plant.config.bounds import check_duration
 from plant.config.files import find_scenario, parse_scenario, read_scenario_bytes, scenarios_in
 
 __all__ = ["Scenario", "load_scenario", "scenario_from_dict", "named_scenarios", "scenario_file",
@@ -104,15 +104,11 @@ def scenario_from_dict(data: dict, *, duration_s: float | None = None, seed: int
     description = data.get("description", "")
     if not isinstance(description, str):
         raise ScenarioError(f"description: expected a string, got {_describe(description)}")
-    if duration_s is None:
-        duration_s = data.get("duration_s", 60.0)
-        label = "duration_s"
-    else:
-        label = "--duration"
-    if isinstance(duration_s, bool) or not isinstance(duration_s, (int, float)):
-        raise ScenarioError(f"{label}: expected a number, got {_describe(duration_s)}")
-    if not (math.isfinite(duration_s) and duration_s > 0):
-        raise ScenarioError(f"{label}: must be > 0 and finite, got {duration_s}")
+    # the file's duration_s is checked even when --duration replaces it (as `plant simulate`
+    # does: a bad file is a bad file); each > 0 and at most a day (plant.config.bounds)
+    file_duration_s = check_duration("duration_s", data.get("duration_s", 60.0))
+    duration_s = (file_duration_s if duration_s is None
+                  else check_duration("--duration", duration_s))
     label = "seed" if seed is None else "--seed"
     if seed is None:
         seed = data.get("seed", 0)
