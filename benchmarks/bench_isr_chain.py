@@ -19,19 +19,20 @@ from __future__ import annotations
 import argparse
 import collections
 import cProfile
-import io
 import os
 import pstats
 import re
 import subprocess
 import sys
-import tarfile
 import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
+sys.path.insert(0, HERE)
+
+from bench_mcu_vs_rev import extract  # noqa: E402  (the MCU package at a revision, importable)
 
 WORK = r'''
 def work(M, n):
@@ -54,15 +55,6 @@ def work(M, n):
     assert m.irq["T1"].count == n, m.irq["T1"].count
 '''
 exec(WORK)
-
-
-def extract(rev: str, into: str, package: str) -> None:
-    data = subprocess.run(["git", "-C", ROOT, "archive", rev, "firmware_emu/mcu"], check=True,
-                          capture_output=True).stdout
-    tmp = os.path.join(into, package + "_tar")
-    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
-        tar.extractall(tmp)
-    os.rename(os.path.join(tmp, "firmware_emu", "mcu"), os.path.join(into, package))
 
 
 def calls(M, n):
