@@ -31,10 +31,10 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from profile_packages import print_profile, profile_run        # noqa: E402
 from bench_gondola import plant_alone, thesis_load          # noqa: E402
 
-from firmware_emu.bench.bench import Bench                 # noqa: E402
-from firmware_emu.bench.peers.ground_station import GroundStationPeer  # noqa: E402
-from firmware_emu.bench.peers.scripted import ScriptedPeer  # noqa: E402
-from firmware_emu.bench.scenario import load_scenario      # noqa: E402
+from firmware_emu.bench.kernel.bench import Bench                 # noqa: E402
+from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer  # noqa: E402
+from firmware_emu.bench.ends.peers.scripted import ScriptedPeer  # noqa: E402
+from firmware_emu.bench.kernel.scenario import load_scenario      # noqa: E402
 from protocol.log import LogWriter                          # noqa: E402
 
 

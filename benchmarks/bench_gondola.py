@@ -29,8 +29,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from profile_packages import print_profile, profile_run        # noqa: E402
 from thesis_load import build as build_thesis_load         # noqa: E402
 
-from firmware_emu.bench.bench import Bench               # noqa: E402
-from firmware_emu.bench.scenario import load_scenario    # noqa: E402
+from firmware_emu.bench.kernel.bench import Bench               # noqa: E402
+from firmware_emu.bench.kernel.scenario import load_scenario    # noqa: E402
 from plant import Plant                                   # noqa: E402
 from plant.config import plant_from_scenario              # noqa: E402
 

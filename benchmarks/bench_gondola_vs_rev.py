@@ -28,8 +28,7 @@ from check_identical import extract, git           # noqa: E402
 
 TIMED = r"""
 import json, sys, time
-from firmware_emu.bench.bench import Bench
-from firmware_emu.bench.scenario import load_scenario
+from firmware_emu.bench import Bench, load_scenario   # the package's names: every revision has them
 b = Bench(load_scenario(sys.argv[1], duration_s=float(sys.argv[2])))
 t0 = time.process_time()
 b.run()

@@ -106,9 +106,9 @@ class _Recorder:
 
 def record(scenario_name: str, virtual_s: float) -> tuple[dict, list]:
     """The calls the bench's ground-station peer makes on its core in a fast run."""
-    from firmware_emu.bench.bench import Bench
-    from firmware_emu.bench.peers.ground_station import GroundStationPeer
-    from firmware_emu.bench.scenario import load_scenario
+    from firmware_emu.bench.kernel.bench import Bench
+    from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+    from firmware_emu.bench.kernel.scenario import load_scenario
     scenario = load_scenario(scenario_name, duration_s=virtual_s)
     peer = GroundStationPeer(scenario)
     table = dict(scenario.section("groundstation"))

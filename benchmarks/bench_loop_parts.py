@@ -98,15 +98,15 @@ ROOT_PART = "bench loop"
 
 def entry_points():
     """(part, owner, attribute) of every metered entry point."""
-    from firmware_emu.bench.audit import PacketAudit
-    from firmware_emu.bench.bench import Bench
-    from firmware_emu.bench.lockstep import Lockstep
-    from firmware_emu.bench.peers.ground_station import GroundStationPeer
-    from firmware_emu.bench.peers.slot import PeerSlot
-    from firmware_emu.bench.plant_driver import InProcessPlant
-    from firmware_emu.bench.summary import ErrorStats
-    from firmware_emu.bench.taps import Tap
-    from firmware_emu.bench.truth_feed import TruthFeed
+    from firmware_emu.bench.kernel.audit import PacketAudit
+    from firmware_emu.bench.kernel.bench import Bench
+    from firmware_emu.bench.kernel.lockstep import Lockstep
+    from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+    from firmware_emu.bench.ends.peers.slot import PeerSlot
+    from firmware_emu.bench.ends.plant_driver import InProcessPlant
+    from firmware_emu.bench.outputs.summary import ErrorStats
+    from firmware_emu.bench.kernel.taps import Tap
+    from firmware_emu.bench.kernel.truth_feed import TruthFeed
     from firmware_emu.devices.accelerometer import Accelerometer
     from firmware_emu.devices.anemometer import Anemometer
     from firmware_emu.devices.camera_tracker import CameraTracker
@@ -306,9 +306,9 @@ def with_keywords(metered, fn):
 
 
 def make_bench(scenario_name: str, duration_s: float):
-    from firmware_emu.bench.bench import Bench
-    from firmware_emu.bench.peers.ground_station import GroundStationPeer
-    from firmware_emu.bench.scenario import load_scenario
+    from firmware_emu.bench.kernel.bench import Bench
+    from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+    from firmware_emu.bench.kernel.scenario import load_scenario
     scenario = load_scenario(scenario_name, duration_s=duration_s)
     return Bench(scenario, peer=GroundStationPeer(scenario))
 

@@ -22,7 +22,7 @@ mid-run (--plant pty) prints `error: plant ...` and exits 1, a plant that diverg
 no longer finite) `error: plant diverged ...` and exits 3, each after the outputs of what ran.
 
 Bounds (each in its error): --duration and a scenario's duration_s at most 86400 s (one day,
-plant/config/bounds.py), --speed 0.001..1000 (bench/pacer.py).
+plant/config/bounds.py), --speed 0.001..1000 (bench/kernel/pacer.py).
 """
 from __future__ import annotations
 
@@ -72,7 +72,7 @@ def _raise_terminated(signum, frame):
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    from .bench.taps import STREAMS
+    from .bench.kernel.taps import STREAMS
     p.add_argument("--scenario", required=True, help="a built-in scenario (airship-emu scenarios) or a TOML file")
     p.add_argument("--duration", type=float, help="virtual seconds, at most 86400 (run: default the "
                    "scenario's duration_s; serve: default until stopped)")
@@ -91,7 +91,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .bench.peers.registry import peer_names
+    from .bench.ends.peers.registry import peer_names
     ap = _Parser(prog="airship-emu", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="fly a scenario in one process (fast, or --realtime)")
@@ -143,7 +143,7 @@ def main(argv=None) -> int:
 def _main(argv) -> int:
     args = _parser().parse_args(argv)
     if args.command == "scenarios":
-        from .bench.scenario import load_scenario, named_scenarios
+        from .bench.kernel.scenario import load_scenario, named_scenarios
         for name in named_scenarios():
             s = load_scenario(name)
             print(f"{name:28s} {s.duration_s:7.0f} s  {s.description}")
@@ -151,7 +151,7 @@ def _main(argv) -> int:
     from plant.config import ScenarioError
     from plant.divergence import PlantDiverged
 
-    from .bench.plant_driver import PlantLinkError
+    from .bench.ends.plant_driver import PlantLinkError
     try:
         if args.command == "sweep":
             from .sweep.command import sweep_command
@@ -184,8 +184,8 @@ def _fly(args) -> int:
     from plant.config import ScenarioError
     from plant.config.bounds import check_duration
 
-    from .bench.pacer import check_speed
-    from .bench.taps import parse_tap_args
+    from .bench.kernel.pacer import check_speed
+    from .bench.kernel.taps import parse_tap_args
     try:
         taps = parse_tap_args(args.tap)
         check_speed(args.speed)
@@ -194,14 +194,14 @@ def _fly(args) -> int:
     if args.duration is not None:
         check_duration("--duration", args.duration)
     if args.command == "run":
-        from .bench.run import run_scenario
+        from .bench.outputs.run import run_scenario
         run_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
                      out_dir=args.out, realtime=args.realtime, speed=args.speed, taps=taps,
                      vcd=args.vcd, plant=args.plant, peer=args.peer, gps=args.gps, quiet=args.quiet,
                      plots=not args.no_plots, timeline=args.timeline)
     else:
-        from .bench.port_disconnects import parse_disconnect
-        from .bench.serve import serve_scenario
+        from .bench.ends.port_disconnects import parse_disconnect
+        from .bench.outputs.serve import serve_scenario
         disconnects = [parse_disconnect(a) for a in args.disconnect]
         serve_scenario(args.scenario, duration_s=args.duration, seed=args.seed, overrides=args.set,
                        out_dir=args.out, speed=args.speed, taps=taps, vcd=args.vcd,

@@ -16,7 +16,7 @@ COLUMNS = ["t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "u_mp
 TOP_LEVEL = {"name", "description", "duration_s", "seed"}
 PLANT_TABLES = {"airship", "tether", "wind", "initial", "thrust"}
 # Sections docs/architecture.md gives to other owners (firmware_emu's bench reads them: the list
-# is firmware_emu.bench.scenario.SECTIONS without the plant's, checked by tests/plant/test_config.py).
+# is firmware_emu.bench.kernel.scenario.SECTIONS without the plant's, checked by tests/plant/test_config.py).
 # `plant simulate` flies only a scenario's plant part and leaves their contents to their owners.
 OWNED_ELSEWHERE = {"gondola", "gps", "compass", "sensors", "motors", "radio", "camera", "faults",
                    "groundstation", "bench", "summary"}

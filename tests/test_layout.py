@@ -79,14 +79,14 @@ def test_packages_import_only_downstream():
 
 @pytest.mark.parametrize("rel_path, module, allowed", [
     # the bench hosts the core and the operator's command language
-    ("firmware_emu/bench/peers/ground_station.py", "groundstation.core", True),
-    ("firmware_emu/bench/peers/ground_station.py", "groundstation.cli.commands", True),
-    ("firmware_emu/bench/peers/operator.py", "groundstation.cli.script", True),
-    ("firmware_emu/bench/run.py", "groundstation.flightlog.csv_export", True),
+    ("firmware_emu/bench/ends/peers/ground_station.py", "groundstation.core", True),
+    ("firmware_emu/bench/ends/peers/ground_station.py", "groundstation.cli.commands", True),
+    ("firmware_emu/bench/ends/peers/operator.py", "groundstation.cli.script", True),
+    ("firmware_emu/bench/outputs/run.py", "groundstation.flightlog.csv_export", True),
     # ... but not the live, wall-clock side
-    ("firmware_emu/bench/run.py", "groundstation.links.live", False),
-    ("firmware_emu/bench/run.py", "groundstation.ui.app", False),
-    ("firmware_emu/bench/run.py", "groundstation.cli.headless", False),
+    ("firmware_emu/bench/outputs/run.py", "groundstation.links.live", False),
+    ("firmware_emu/bench/outputs/run.py", "groundstation.ui.app", False),
+    ("firmware_emu/bench/outputs/run.py", "groundstation.cli.headless", False),
     # the rest of firmware_emu may not import groundstation at all, not even the commands
     ("firmware_emu/devices/wind_vane.py", "groundstation.calibration", False),
     ("firmware_emu/firmware/main_loop.py", "groundstation.core", False),

@@ -35,7 +35,7 @@ def add_faults_parser(sub) -> None:
 
 
 def faults_command(args) -> int:
-    from ..bench.board_assembly import GondolaBoard
+    from ..bench.ends.board_assembly import GondolaBoard
     from ..sweep.engine import default_workers
     from .matrix import MatrixError, builtin_matrix_paths, load_matrix, select_targets
     from .runner import DEFAULT_BASE, CampaignFailure, run_campaign

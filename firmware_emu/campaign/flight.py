@@ -33,7 +33,7 @@ __all__ = ["fly_row", "build_row_scenario"]
 def build_row_scenario(base: str, overrides, duration_s, seed, row: dict | None):
     """The base scenario (a built-in name or a file, with --set overrides) with the row's fault
     appended to its [[faults.events]]."""
-    from ..bench.scenario import load_scenario, scenario_from_dict
+    from ..bench.kernel.scenario import load_scenario, scenario_from_dict
     scenario = load_scenario(base, list(overrides), duration_s=duration_s, seed=seed)
     if row is None:
         return scenario
@@ -63,8 +63,8 @@ class _Series:
 
 def fly_row(base: str, overrides, duration_s, seed, row: dict | None) -> dict:
     from ..bench import Bench
-    from ..bench.peers.station_watch import WatchedStationPeer
-    from ..bench.run import configuration_errors
+    from ..bench.ends.peers.station_watch import WatchedStationPeer
+    from ..bench.outputs.run import configuration_errors
     t0 = time.perf_counter()
     record: dict = {"row": None if row is None else row["name"], "survived": False, "error": "",
                     "simulated_s": 0.0}

@@ -3,11 +3,11 @@ and off again (docs/faults.md "Fault campaign").
 
     [[row]]
     name = "radio-down-outage"     # unique over every file loaded
-    target = "radio-down"          # a fault target of the board (firmware_emu/bench/board_assembly.py)
+    target = "radio-down"          # a fault target of the board (firmware_emu/bench/ends/board_assembly.py)
     at_s = 20.0                    # switched on
     until_s = 30.0                 # switched off (required: the campaign measures the recovery)
     settings = { outage = true }   # the target's settings, as in [[faults.events]]
-    detected_by = ["gs:radio"]     # signals (firmware_emu/bench/peers/station_watch.py)
+    detected_by = ["gs:radio"]     # signals (firmware_emu/bench/ends/peers/station_watch.py)
     must_hold = ["survived", "motors_safe", "no_corrupt_acted_on", "detected", "recovered"]
 
 The built-in matrix is every `matrix*.toml` beside this file, in name order. Everything here is
@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 from plant.config import ScenarioError
 
-from ..bench.peers.station_watch import signal_problem
+from ..bench.ends.peers.station_watch import signal_problem
 
 __all__ = ["FaultRow", "MatrixError", "VERDICTS", "load_matrix", "parse_matrix", "builtin_matrix_paths",
            "check_rows_against_board", "select_targets"]

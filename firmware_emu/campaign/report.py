@@ -1,14 +1,14 @@
 """A campaign's outputs: DIR/faults.csv (a row per fault, every figure), DIR/faults.md (the table
 docs/faults.md shows) and DIR/summary.json (everything, with the definitions). Each is written
 under a temporary name and renamed into place when complete, as `airship-emu run`'s outputs
-are (the bench's partial files: firmware_emu/bench/run.py)."""
+are (the bench's partial files: firmware_emu/bench/outputs/run.py)."""
 from __future__ import annotations
 
 import csv
 import io
 import os
 
-from ..bench.run import finish_partial, partial_path, write_summary
+from ..bench.outputs.run import finish_partial, partial_path, write_summary
 
 __all__ = ["write_report", "CSV_COLUMNS", "markdown_table", "OUTPUT_FILES"]
 

@@ -17,7 +17,7 @@ import pathlib
 import sys
 from dataclasses import dataclass, field
 
-from ..bench.scenario import named_scenarios
+from ..bench.kernel.scenario import named_scenarios
 from .flight import build_row_scenario, fly_row
 from .matrix import FaultRow, MatrixError, check_rows_against_board
 from .report import write_report
@@ -56,7 +56,7 @@ def base_for_workers(base: str) -> str:
 def _check(base, overrides, duration_s, seed, rows: list[FaultRow]):
     """The base scenario as the flights will fly it, and every row against its board."""
     from ..bench import Bench
-    from ..bench.run import configuration_errors
+    from ..bench.outputs.run import configuration_errors
     with configuration_errors():
         scenario = build_row_scenario(base, overrides, duration_s, seed, None)
         if "groundstation" not in scenario.data or scenario.script:

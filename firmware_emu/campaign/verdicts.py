@@ -12,7 +12,7 @@ each can be fed a synthetic series (tests/firmware_emu/test_campaign_verdicts.py
   command loss: whenever the firmware accepted no MOTORS for longer than its
   `motor_timeout_ms` after a command that was not a stop, its applied command went to 0 within
   motor_timeout_ms + one 20 ms PWM frame (firmware/motors.py) + one 10 ms slice (the sampling).
-- corrupt packets acted on: the bench's audit (firmware_emu/bench/audit.py) of both radio
+- corrupt packets acted on: the bench's audit (firmware_emu/bench/kernel/audit.py) of both radio
   directions: packets the ground station accepted (past the parser and its plausibility checks)
   or the firmware accepted that their sender never sent. Must be 0.
 - detected: every signal of `detected_by` is in its fault state at some slice in

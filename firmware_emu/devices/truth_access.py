@@ -2,7 +2,7 @@
 
 `component_reader(truth_at, field, index=None)` is `fn(t_s) -> truth_at(t_s).<field>[index]`
 (the whole field when index is None). When `truth_at` offers `component(field, index)` (the
-bench's truth feed does: firmware_emu/bench/truth_feed.py), that is used: it interpolates the
+bench's truth feed does: firmware_emu/bench/kernel/truth_feed.py), that is used: it interpolates the
 one number instead of building a whole Truth (about 1 us instead of 6.7 us, for the ADC's 800
 sensor evaluations per virtual second), with the same value to the bit and the same request
 counts. Any other `truth_at(t_s) -> Truth` (a test's function) is read through the whole Truth.

@@ -36,8 +36,8 @@ def build_bench(scenario_toml: str, scenario_name: str, overrides: dict, duratio
     from plant.config.files import apply_overrides, parse_scenario
 
     from ..bench import Bench
-    from ..bench.run import configuration_errors
-    from ..bench.scenario import scenario_from_dict
+    from ..bench.outputs.run import configuration_errors
+    from ..bench.kernel.scenario import scenario_from_dict
     from .spec import toml_literal
     sets = [f"{k}={toml_literal(v)}" for k, v in overrides.items()]
     path = pathlib.Path(f"{scenario_name}.toml")

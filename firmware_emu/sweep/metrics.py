@@ -1,5 +1,5 @@
 """What a sweep records of each flight: the metrics (columns of results.csv) and how each is
-read from the flight's summary (firmware_emu/bench/summary.py, bench.summary) or from the
+read from the flight's summary (firmware_emu/bench/outputs/summary.py, bench.summary) or from the
 saturation record the sweep keeps during the flight (flight.py).
 
 | metric | from |

@@ -214,7 +214,7 @@ def load_spec(path: str | pathlib.Path) -> SweepSpec:
 
 
 def _scenario_file(name: str, base_dir: pathlib.Path | None) -> pathlib.Path:
-    from ..bench.scenario import named_scenarios, scenario_file
+    from ..bench.kernel.scenario import named_scenarios, scenario_file
     if name in named_scenarios():
         return scenario_file(name)
     p = pathlib.Path(name)
@@ -263,7 +263,7 @@ def _any_table(label: str, v) -> dict:
 
 
 def _check_key(label: str, key: str) -> None:
-    from ..bench.scenario import ARRAY_SECTIONS, SECTIONS
+    from ..bench.kernel.scenario import ARRAY_SECTIONS, SECTIONS
     if key in RESERVED_KEYS:
         raise SpecError(f"{label}: {key} is set by the spec itself (duration_s, seeds), not an axis")
     parts = key.split(".")
@@ -341,7 +341,7 @@ def _link(key: str, v, axes: dict[str, Axis]) -> Link:
 def parse_spec(data: dict, *, base_dir: pathlib.Path | None = None,
                path: pathlib.Path | None = None) -> SweepSpec:
     """Check a parsed spec (a dict as tomllib gives it)."""
-    from ..bench.scenario import load_scenario
+    from ..bench.kernel.scenario import load_scenario
     for k in data:
         if k not in TOP_LEVEL:
             raise SpecError(f"{_quote(k)}: unknown key (known: {', '.join(TOP_LEVEL)})")

@@ -7,7 +7,7 @@
     run.trace                       # the MCU event trace (trace_query.Trace), if trace=True
     run.vcd, run.timeline           # the files, if asked for
 
-The run is `airship-emu run` in this process (bench/run.py run_scenario): the same scenario,
+The run is `airship-emu run` in this process (bench/outputs/run.py run_scenario): the same scenario,
 seed and overrides give the same bytes, so a fixture may cache it (plugin.py does, per session).
 """
 from __future__ import annotations
@@ -102,8 +102,8 @@ def fly(scenario, *, out_dir, duration_s=None, seed=None, overrides=(), taps=(),
     """Fly `scenario` (a built-in name or a TOML file) into `out_dir`. `taps`: stream names
     (files `<stream>.bin` in out_dir); `trace`: keep the MCU's event trace (`trace.mcutrace`);
     `vcd` / `timeline`: also write `trace.vcd` (+ `trace.gtkw`) / `timeline.json`."""
-    from firmware_emu.bench.run import run_scenario
-    from firmware_emu.bench.taps import STREAMS
+    from firmware_emu.bench.outputs.run import run_scenario
+    from firmware_emu.bench.kernel.taps import STREAMS
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for s in taps:

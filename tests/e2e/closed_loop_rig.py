@@ -8,8 +8,8 @@ import math
 from dataclasses import dataclass
 
 from firmware_emu.bench import Bench, load_scenario
-from firmware_emu.bench.peers.ground_station import GroundStationPeer
-from firmware_emu.bench.truth_record import TruthRecord
+from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+from firmware_emu.bench.outputs.truth_record import TruthRecord
 from protocol.log import LogWriter, read_log, decode_record
 
 

@@ -9,9 +9,9 @@ import json
 from dataclasses import dataclass
 
 from firmware_emu.bench import Bench, load_scenario
-from firmware_emu.bench.peers.ground_station import GroundStationPeer
-from firmware_emu.bench.peers.registry import make_peer
-from firmware_emu.bench.truth_record import TruthRecord
+from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+from firmware_emu.bench.ends.peers.registry import make_peer
+from firmware_emu.bench.outputs.truth_record import TruthRecord
 from protocol import link
 from protocol.log import LogWriter, decode_record, read_log
 

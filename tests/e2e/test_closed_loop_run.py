@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from firmware_emu.bench.summary import without_wall
+from firmware_emu.bench.outputs.summary import without_wall
 from firmware_emu.cli import main
 from groundstation.flightlog.plots import PLOT_NAMES
 from protocol.log import read_log

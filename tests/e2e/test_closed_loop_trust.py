@@ -77,10 +77,10 @@ def _audited_run(scenario, overrides, seed, duration_s):
     """A run with a second audit on the packets the station's checks rejected: (the bench's
     audit of what the station accepted, [(packet, check, genuine?)] of what it rejected)."""
     from firmware_emu import board as wiring
-    from firmware_emu.bench.audit import PacketAudit
-    from firmware_emu.bench.bench import Bench
-    from firmware_emu.bench.peers.ground_station import GroundStationPeer
-    from firmware_emu.bench.scenario import load_scenario
+    from firmware_emu.bench.kernel.audit import PacketAudit
+    from firmware_emu.bench.kernel.bench import Bench
+    from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+    from firmware_emu.bench.kernel.scenario import load_scenario
     from protocol import link
     s = load_scenario(scenario, overrides, duration_s=duration_s, seed=seed)
     peer = GroundStationPeer(s)

@@ -14,8 +14,8 @@ import pytest
 from pyubx2 import ERR_RAISE, UBXReader
 
 from firmware_emu.cli import main
-from firmware_emu.bench.hil_gps import ubx_epochs
-from firmware_emu.bench.summary import without_wall
+from firmware_emu.bench.ends.hil_gps import ubx_epochs
+from firmware_emu.bench.outputs.summary import without_wall
 from protocol import link
 
 STREAMS = ("radio-down", "radio-down@gondola", "radio-up", "radio-up@ground", "gps", "camera")
@@ -140,7 +140,7 @@ def test_a_live_receiver_on_a_pty_feeds_uart2_in_a_realtime_run(tmp_path):
 
 def test_radio_bit_errors_are_counted_and_never_acted_on(tmp_path):
     f = tmp_path / "noisy.toml"
-    f.write_text(open(__import__("firmware_emu.bench.scenario", fromlist=["x"]).scenario_file("checkout")).read()
+    f.write_text(open(__import__("firmware_emu.bench.kernel.scenario", fromlist=["x"]).scenario_file("checkout")).read()
                  + "\n[faults]\n[[faults.events]]\nat_s = 4.0\nuntil_s = 8.0\ntarget = \"radio-up\"\n"
                  "bit_error_rate = 0.01\n[[faults.events]]\nat_s = 2.0\ntarget = \"radio-down\"\n"
                  "bit_error_rate = 0.002\n")
@@ -257,7 +257,7 @@ def test_sigterm_stops_a_run_as_ctrl_c_does_and_the_log_is_whole(tmp_path):
 def test_sigterm_before_the_run_has_begun_prints_one_line_and_exits_143(tmp_path, monkeypatch, capsys):
     # what cli.py's SIGTERM handler raises while the bench is still being built (the handler
     # itself is exercised by the subprocess above once the run's own is in place)
-    import firmware_emu.bench.build as build_module
+    import firmware_emu.bench.kernel.build as build_module
     from firmware_emu.cli import Terminated
 
     def terminated_build(*args, **kwargs):
@@ -289,7 +289,7 @@ def test_a_plant_that_diverges_is_one_line_exit_3_after_the_outputs(tmp_path, ca
 def test_ctrl_c_before_the_run_has_begun_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
     # the KeyboardInterrupt a Ctrl-C raises while the bench is still being built (or numpy is
     # still loading): no handler of the run's is in place yet
-    import firmware_emu.bench.build as build_module
+    import firmware_emu.bench.kernel.build as build_module
 
     def interrupted_build(*args, **kwargs):
         raise KeyboardInterrupt

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from firmware_emu.bench.bench import Bench
-from firmware_emu.bench.peers.scripted import ScriptedPeer
-from firmware_emu.bench.scenario import scenario_from_dict
+from firmware_emu.bench.kernel.bench import Bench
+from firmware_emu.bench.ends.peers.scripted import ScriptedPeer
+from firmware_emu.bench.kernel.scenario import scenario_from_dict
 from firmware_emu.devices import (AccelerometerParams, AnemometerParams, CameraParams, CompassParams,
                                   GpsParams, GyroParams, WindVaneParams)
 from firmware_emu.mcu import MCU

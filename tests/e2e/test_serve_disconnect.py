@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from firmware_emu.bench.port_disconnects import DisconnectSchedule, parse_disconnect
+from firmware_emu.bench.ends.port_disconnects import DisconnectSchedule, parse_disconnect
 from groundstation.links.serial_link import SerialLink
 from plant.config import ScenarioError
 from protocol import link

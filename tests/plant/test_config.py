@@ -89,7 +89,7 @@ RIG_SCENARIOS = sorted((pathlib.Path(__file__).resolve().parents[2] / "firmware_
 def test_the_sections_left_to_other_owners_are_those_the_rig_reads():
     # docs/architecture.md's table: every section firmware_emu's bench accepts is either the
     # plant's or one `plant simulate` leaves to its owner, tables and arrays of tables alike.
-    from firmware_emu.bench import scenario as rig
+    from firmware_emu.bench.kernel import scenario as rig
     from plant import simulate
     assert set(rig.SECTIONS) == set(rig.PLANT_SECTIONS) | simulate.OWNED_ELSEWHERE | simulate.OWNED_ELSEWHERE_ARRAYS
     assert set(rig.ARRAY_SECTIONS) == simulate.OWNED_ELSEWHERE_ARRAYS

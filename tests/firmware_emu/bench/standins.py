@@ -12,7 +12,7 @@ the camera and GPS lines, faults) with behaviour simple enough to predict exactl
 """
 from __future__ import annotations
 
-from firmware_emu.bench.board_base import Board
+from firmware_emu.bench.ends.board_base import Board
 from firmware_emu.mcu import IDLE
 from plant.config import ScenarioError
 from protocol import camera as camera_proto

@@ -1,7 +1,7 @@
 """The trust audit: a packet a receiver accepted is genuine only if its sender sent exactly those
 bytes; anything else that passed the checks is counted as accepted corrupt."""
-from firmware_emu.bench.audit import PacketAudit
-from firmware_emu.bench.line import LineSender
+from firmware_emu.bench.kernel.audit import PacketAudit
+from firmware_emu.bench.kernel.line import LineSender
 from firmware_emu.mcu.wire import Wire
 from protocol import link
 

@@ -6,11 +6,11 @@ import math
 
 import pytest
 
-from firmware_emu.bench.bench import Bench
-from firmware_emu.bench.pacer import Pacer
-from firmware_emu.bench.run import write_summary
-from firmware_emu.bench.scenario import load_scenario, scenario_from_dict
-from firmware_emu.bench.summary import without_wall
+from firmware_emu.bench.kernel.bench import Bench
+from firmware_emu.bench.kernel.pacer import Pacer
+from firmware_emu.bench.outputs.run import write_summary
+from firmware_emu.bench.kernel.scenario import load_scenario, scenario_from_dict
+from firmware_emu.bench.outputs.summary import without_wall
 from plant.config import ScenarioError
 from protocol import camera, link, ubx
 

@@ -7,10 +7,10 @@ import sys
 
 import pytest
 
-from firmware_emu.bench.lockstep import Lockstep, step_cycles_for
-from firmware_emu.bench.plant_driver import InProcessPlant, PlantLinkClient, PlantLinkError, PtyPlant
-from firmware_emu.bench.scenario import load_scenario
-from firmware_emu.bench.truth_feed import TruthFeed
+from firmware_emu.bench.kernel.lockstep import Lockstep, step_cycles_for
+from firmware_emu.bench.ends.plant_driver import InProcessPlant, PlantLinkClient, PlantLinkError, PtyPlant
+from firmware_emu.bench.kernel.scenario import load_scenario
+from firmware_emu.bench.kernel.truth_feed import TruthFeed
 from firmware_emu.mcu.scheduler import Scheduler
 from plant import Plant
 from plant.serve import PlantServer

@@ -7,10 +7,10 @@ import gc
 import types
 
 from firmware_emu.bench import Bench, load_scenario
-from firmware_emu.bench.audit import PacketAudit
-from firmware_emu.bench.line import LineSender
-from firmware_emu.bench.peers.ground_station import GroundStationPeer
-from firmware_emu.bench.truth_record import TruthRecord
+from firmware_emu.bench.kernel.audit import PacketAudit
+from firmware_emu.bench.kernel.line import LineSender
+from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
+from firmware_emu.bench.outputs.truth_record import TruthRecord
 from firmware_emu.mcu.wire import Wire
 from protocol import link
 from protocol.log import LogWriter

@@ -2,7 +2,7 @@
 (counting) when the host falls more than max_lag_s behind."""
 import pytest
 
-from firmware_emu.bench.pacer import Pacer
+from firmware_emu.bench.kernel.pacer import Pacer
 
 
 class FakeClock:

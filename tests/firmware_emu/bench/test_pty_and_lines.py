@@ -6,8 +6,8 @@ import time
 import pytest
 import serial
 
-from firmware_emu.bench.line import LineReceiver, LineSender
-from firmware_emu.bench.pty_port import PtyPort
+from firmware_emu.bench.kernel.line import LineReceiver, LineSender
+from firmware_emu.bench.ends.pty_port import PtyPort
 from firmware_emu.mcu import Wire
 
 FCY = 7_372_800

@@ -2,14 +2,14 @@
 line naming the field."""
 import pytest
 
-from firmware_emu.bench.faults import faults_from_scenario
-from firmware_emu.bench.params import BenchParams, bench_params_from_table
-from firmware_emu.bench.peers.ground_station import ground_station_config, stated_references
-from firmware_emu.bench.peers.operator import operator_from_scenario
-from firmware_emu.bench.peers.scripted import script_from_scenario
-from firmware_emu.bench.summary import summary_params_from_table
-from firmware_emu.bench.scenario import load_scenario, named_scenarios, scenario_from_dict
-from firmware_emu.bench.seeds import device_seed
+from firmware_emu.bench.kernel.faults import faults_from_scenario
+from firmware_emu.bench.kernel.params import BenchParams, bench_params_from_table
+from firmware_emu.bench.ends.peers.ground_station import ground_station_config, stated_references
+from firmware_emu.bench.ends.peers.operator import operator_from_scenario
+from firmware_emu.bench.ends.peers.scripted import script_from_scenario
+from firmware_emu.bench.outputs.summary import summary_params_from_table
+from firmware_emu.bench.kernel.scenario import load_scenario, named_scenarios, scenario_from_dict
+from firmware_emu.bench.kernel.seeds import device_seed
 from plant.config import ScenarioError, plant_from_scenario
 
 

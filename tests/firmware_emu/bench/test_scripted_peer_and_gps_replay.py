@@ -1,9 +1,9 @@
 """The scripted peer's timing and packets; the UBX replay's epochs."""
 import pytest
 
-from firmware_emu.bench.hil_gps import UbxReplay, ubx_epochs
-from firmware_emu.bench.peers.scripted import ScriptedPeer, script_from_scenario
-from firmware_emu.bench.scenario import scenario_from_dict
+from firmware_emu.bench.ends.hil_gps import UbxReplay, ubx_epochs
+from firmware_emu.bench.ends.peers.scripted import ScriptedPeer, script_from_scenario
+from firmware_emu.bench.kernel.scenario import scenario_from_dict
 from firmware_emu.mcu import Wire
 from firmware_emu.mcu.scheduler import Scheduler
 from protocol import link, ubx
@@ -117,7 +117,7 @@ def test_replay_sends_each_epoch_at_its_itow_offset_at_57600(tmp_path):
 def test_a_serial_receiver_is_bound_to_the_gps_lines_through_pyserial():
     """--gps PORT with pyserial's loop:// port: what the 'receiver' sends enters the gps line at
     the service's cycle at 57600; what UART2 TX sends reaches the port."""
-    from firmware_emu.bench.hil_gps import SerialGps
+    from firmware_emu.bench.ends.hil_gps import SerialGps
     rx, tx = Wire("gps", FCY), Wire("gps-tx", FCY)
     starts = []
     rx.connect(lambda f: starts.append((f.start_cycle, f.byte, f.baud)))
@@ -137,6 +137,6 @@ def test_a_serial_receiver_is_bound_to_the_gps_lines_through_pyserial():
 
 
 def test_an_unopenable_gps_port_is_a_clear_error():
-    from firmware_emu.bench.hil_gps import SerialGps
+    from firmware_emu.bench.ends.hil_gps import SerialGps
     with pytest.raises(ValueError, match="--gps /dev/ttyNOPE: cannot open the port"):
         SerialGps("/dev/ttyNOPE", Wire("gps", FCY), Wire("gps-tx", FCY), FCY)

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from firmware_emu.bench.summary import ErrorSeries
+from firmware_emu.bench.outputs.summary import ErrorSeries
 
 
 def test_moments_over_the_run_and_after_the_settling_time():

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from firmware_emu.bench.truth_feed import TruthFeed, contract_truth, truth_from_fields
+from firmware_emu.bench.kernel.truth_feed import TruthFeed, contract_truth, truth_from_fields
 from plant import Plant
 from plant.truth import Truth
 
@@ -133,7 +133,7 @@ def test_a_component_reader_gives_the_whole_truth_s_field_to_the_bit_and_counts_
     the same requests, future and stale counts, also for repeated instants and instants outside
     the history."""
     import numpy as np
-    from firmware_emu.bench.truth_feed import COMPONENT_FIELDS, VECTORS
+    from firmware_emu.bench.kernel.truth_feed import COMPONENT_FIELDS, VECTORS
 
     rng = np.random.default_rng(5)
     whole, parts = TruthFeed(mode), TruthFeed(mode)
@@ -180,7 +180,7 @@ def test_every_interpolated_field_lies_between_its_own_two_samples():
     at the midpoint every vector element and scalar is the mean of the two samples, to float
     rounding (1e-12 on values of a few units)."""
     import numpy as np
-    from firmware_emu.bench.truth_feed import SCALARS, VECTORS
+    from firmware_emu.bench.kernel.truth_feed import SCALARS, VECTORS
 
     rng = np.random.default_rng(2)
     f = TruthFeed()

@@ -3,7 +3,7 @@ board's targets; a bad file is refused with one line naming the file, the row an
 before any flight, through the command line too (exit 2, --out untouched)."""
 import pytest
 
-from firmware_emu.bench.board_assembly import GondolaBoard
+from firmware_emu.bench.ends.board_assembly import GondolaBoard
 from firmware_emu.campaign.matrix import (MatrixError, builtin_matrix_paths, load_matrix,
                                           select_targets)
 from firmware_emu.campaign.runner import run_campaign
@@ -130,6 +130,6 @@ def test_bad_options_are_one_line_and_exit_2_leaving_out_as_it_was(tmp_path, cap
     ("count:uplink.good", "expected count:<port>.<counter>"),
 ])
 def test_the_signals_a_row_may_name(name, problem):
-    from firmware_emu.bench.peers.station_watch import signal_problem
+    from firmware_emu.bench.ends.peers.station_watch import signal_problem
     got = signal_problem(name)
     assert got is None if problem is None else problem in got

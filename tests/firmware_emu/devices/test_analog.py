@@ -178,7 +178,7 @@ def test_devices_read_the_same_through_the_bench_s_per_field_truth_as_through_wh
     """The bench's truth feed lets the analog devices and the anemometer read one field
     (truth_at.component); a plain `truth_at` function gives them whole Truths. Both must give
     the same volts to the bit (the bench's runs are byte-identical either way)."""
-    from firmware_emu.bench.truth_feed import TruthFeed
+    from firmware_emu.bench.kernel.truth_feed import TruthFeed
     from firmware_emu.devices import Anemometer
     from plant.truth import Truth
 

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from firmware_emu.bench.board_assembly import FAULT_SETTINGS, GondolaBoard
+from firmware_emu.bench.ends.board_assembly import FAULT_SETTINGS, GondolaBoard
 from firmware_emu.devices.analog_fault import AnalogFault
 from firmware_emu.devices.fault_timeline import FaultTimeline
 from firmware_emu.devices.params import ScenarioError

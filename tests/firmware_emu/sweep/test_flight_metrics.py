@@ -1,7 +1,7 @@
 """One flight's metrics as the sweep records them, on flights whose answer the thesis gives."""
 import math
 
-from firmware_emu.bench.scenario import scenario_file
+from firmware_emu.bench.kernel.scenario import scenario_file
 from firmware_emu.sweep.flight import fly
 
 

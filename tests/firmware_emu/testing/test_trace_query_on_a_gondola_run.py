@@ -106,7 +106,7 @@ def test_queries_name_what_is_missing(run):
 
 def test_tracing_with_the_probes_changes_nothing_the_run_produces(run, airship_rig):
     # the wire listeners and the wrapped routines only watch: the same taps and summary untraced
-    from firmware_emu.bench.summary import without_wall
+    from firmware_emu.bench.outputs.summary import without_wall
     plain = airship_rig(**dict(CHECKOUT, trace=False, vcd=False, timeline=False))
     assert plain.trace_path is None
     for stream, tap in run.taps.items():

@@ -19,8 +19,8 @@ from plant import Plant
 from plant.config import plant_from_scenario
 from protocol import plantlink
 
-from .scenario import Scenario
-from .truth_feed import contract_truth, truth_from_fields
+from firmware_emu.bench.kernel.scenario import Scenario
+from firmware_emu.bench.kernel.truth_feed import contract_truth, truth_from_fields
 
 __all__ = ["InProcessPlant", "PlantLinkClient", "PtyPlant", "PlantLinkError", "t_us"]
 

@@ -30,7 +30,7 @@ from groundstation.core.snapshot import GondolaView
 from groundstation.core.status import STATUS_BITS
 from protocol.link import STATUS, LinkParser
 
-from .ground_station import GroundStationPeer
+from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
 
 __all__ = ["WatchedStationPeer", "signal_problem", "STATION_FAULT_KEYS", "COUNTERS", "GONDOLA_COUNTERS"]
 

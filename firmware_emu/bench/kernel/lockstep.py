@@ -24,7 +24,7 @@ from plant.divergence import PlantDiverged, is_physical
 
 from firmware_emu.mcu.scheduler import PRIO_PERIPHERAL
 
-from .truth_feed import TruthFeed
+from firmware_emu.bench.kernel.truth_feed import TruthFeed
 
 __all__ = ["Lockstep", "step_cycles_for"]
 

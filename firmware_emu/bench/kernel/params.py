@@ -18,7 +18,7 @@ from plant.config import ScenarioError
 from plant.config.bounds import check_bounded, check_step
 from plant.config.fields import build
 
-from .truth_feed import TRUTH_MODES
+from firmware_emu.bench.kernel.truth_feed import TRUTH_MODES
 
 __all__ = ["BenchParams", "bench_params_from_table", "MIN_PEER_SLICE_S", "MAX_PEER_SLICE_S"]
 

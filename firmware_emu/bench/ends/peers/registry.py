@@ -20,7 +20,7 @@ from typing import Callable
 
 from plant.config import ScenarioError
 
-from .scripted import ScriptedPeer, script_from_scenario
+from firmware_emu.bench.ends.peers.scripted import ScriptedPeer, script_from_scenario
 
 __all__ = ["register_peer", "make_peer", "peer_names", "resolve_peer_name"]
 
@@ -58,12 +58,12 @@ def _scripted(scenario, log):
     if scenario.data.get("operator"):
         raise ScenarioError("operator: [[operator]] actions are the ground station's; the scripted "
                             "peer sends [[script]] (use --peer groundstation)")
-    from .ground_station import stated_references
+    from firmware_emu.bench.ends.peers.ground_station import stated_references
     return ScriptedPeer(script_from_scenario(scenario), stated_references(scenario))
 
 
 def _ground_station(scenario, log):
-    from .ground_station import GroundStationPeer
+    from firmware_emu.bench.ends.peers.ground_station import GroundStationPeer
     if scenario.script:
         raise ScenarioError("script: [[script]] is the scripted peer's; the ground station takes "
                             "[[operator]] actions (use --peer scripted, or drop one)")

@@ -15,8 +15,8 @@ the sweep ask of it (references, stats, ...) with defaults.
 """
 from __future__ import annotations
 
-from ..line import LineReceiver, LineSender
-from .base import GroundPeer
+from firmware_emu.bench.kernel.line import LineReceiver, LineSender
+from firmware_emu.bench.ends.peers.base import GroundPeer
 
 __all__ = ["GroundPeer", "PeerSlot"]
 

@@ -23,8 +23,8 @@ from plant.config import ScenarioError
 from protocol import camera as camera_proto
 from protocol import link
 
-from ..scenario import Scenario
-from .base import GroundPeer
+from firmware_emu.bench.kernel.scenario import Scenario
+from firmware_emu.bench.ends.peers.base import GroundPeer
 
 __all__ = ["ScriptedPeer", "ScriptEntry", "script_from_scenario", "COMMANDS"]
 

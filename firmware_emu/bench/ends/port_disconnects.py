@@ -4,7 +4,7 @@ plugged in again on virtual time.
     --disconnect radio:20:30      # the radio pty hangs up at 20 s and is back at 30 s
     --disconnect camera:45        # the camera pty hangs up at 45 s for the rest of the run
 
-PORT is `radio` or `camera`. At AT_S the port hangs up (firmware_emu/bench/pty_port.py
+PORT is `radio` or `camera`. At AT_S the port hangs up (firmware_emu/bench/ends/pty_port.py
 `hang_up`: the ground station's open port fails and its path goes away, what the gondola sends
 is lost and counted); at UNTIL_S a new pty is opened behind the same `--links DIR/PORT` path,
 which a ground station that retries (airship-gs does, every second) opens again. The instants

@@ -32,9 +32,9 @@ from plant.config import ScenarioError
 
 from firmware_emu.devices import DeviceConfig
 
-from ..scenario import Scenario
-from .base import GroundPeer
-from .operator import HEADING_ACTIONS, POSITION_ACTIONS, operator_from_scenario
+from firmware_emu.bench.kernel.scenario import Scenario
+from firmware_emu.bench.ends.peers.base import GroundPeer
+from firmware_emu.bench.ends.peers.operator import HEADING_ACTIONS, POSITION_ACTIONS, operator_from_scenario
 
 __all__ = ["GroundStationPeer", "ground_station_config", "camera_axes_to_ned", "stated_references"]
 

@@ -18,7 +18,7 @@ import os
 
 from groundstation.flightlog.partial_file import partial_path
 
-from .bench import Bench
+from firmware_emu.bench.kernel.bench import Bench
 
 __all__ = ["build_bench", "discard_bench"]
 

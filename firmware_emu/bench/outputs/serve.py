@@ -29,17 +29,17 @@ import sys
 
 from plant.config import ScenarioError
 
-from .bench import Bench
-from .build import build_bench
-from .line import LineReceiver, LineSender
-from .output_paths import check_output_paths, make_directory, remove_directories
-from .pacer import Pacer, WallClock
-from .plant_driver import PlantLinkError
-from .port_disconnects import DisconnectSchedule
-from .pty_port import PtyPort
-from .run import as_diverged, configuration_errors, write_summary
-from .scenario import load_scenario
-from .stop_signals import stop_on_signals
+from firmware_emu.bench.kernel.bench import Bench
+from firmware_emu.bench.kernel.build import build_bench
+from firmware_emu.bench.kernel.line import LineReceiver, LineSender
+from firmware_emu.bench.outputs.output_paths import check_output_paths, make_directory, remove_directories
+from firmware_emu.bench.kernel.pacer import Pacer, WallClock
+from firmware_emu.bench.ends.plant_driver import PlantLinkError
+from firmware_emu.bench.ends.port_disconnects import DisconnectSchedule
+from firmware_emu.bench.ends.pty_port import PtyPort
+from firmware_emu.bench.outputs.run import as_diverged, configuration_errors, write_summary
+from firmware_emu.bench.kernel.scenario import load_scenario
+from firmware_emu.bench.outputs.stop_signals import stop_on_signals
 
 __all__ = ["serve_scenario", "PtyGround", "REFERENCES_NOTE"]
 

@@ -32,7 +32,7 @@ from firmware_emu.devices.mcu_faults import McuFault, McuResetInjector
 from firmware_emu.devices.wind_vane import WindVaneFault
 from firmware_emu.firmware import FirmwareParams, GondolaFirmware
 
-from .board_base import Board
+from firmware_emu.bench.ends.board_base import Board
 
 __all__ = ["GondolaBoard", "build_board", "DEVICE_SEED_NAMES", "FAULT_SETTINGS"]
 

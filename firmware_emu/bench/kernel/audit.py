@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from .line import LineReceiver
+from firmware_emu.bench.kernel.line import LineReceiver
 
 __all__ = ["PacketAudit"]
 

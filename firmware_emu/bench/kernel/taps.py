@@ -16,7 +16,7 @@ import os
 
 from groundstation.flightlog.partial_file import finish_partial, partial_path
 
-from .line import LineReceiver
+from firmware_emu.bench.kernel.line import LineReceiver
 
 __all__ = ["Tap", "STREAMS", "parse_tap_args"]
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 from plant.config import ScenarioError
 
-from .scenario import Scenario
+from firmware_emu.bench.kernel.scenario import Scenario
 
 __all__ = ["FaultEvent", "FaultSchedule", "faults_from_scenario"]
 
@@ -87,7 +87,7 @@ class FaultSchedule:
         """A board that `plans_faults` gets the whole plan now, `schedule_fault(target, settings,
         at_s, until_s)` (the radio decides a byte's fate when the byte is announced, which may be
         before its start); otherwise `set_fault(target, settings | None, t_s)` is called at each
-        instant (firmware_emu/bench/board_base.py)."""
+        instant (firmware_emu/bench/ends/board_base.py)."""
         plan = board.plans_faults
         for e in self.events:
             if plan:

@@ -37,22 +37,22 @@ from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import plant_from_scenario
 from protocol import link, ubx
 
-from .faults import FaultSchedule, faults_from_scenario
-from .hil_gps import UbxReplay, gps_source_kind
-from .line import LineReceiver
-from .lockstep import Lockstep, step_cycles_for
-from .pacer import Pacer
-from .params import bench_params_from_table
-from .audit import PacketAudit
-from .peers import PeerSlot
-from .peers.ground_station import stated_references
-from .peers.registry import make_peer
-from .plant_driver import InProcessPlant, PtyPlant
-from .scenario import Scenario
-from .seeds import device_seed
-from .summary import ErrorStats, interrupt_table, link_counts, summary_params_from_table
-from .taps import Tap
-from .truth_feed import TruthFeed
+from firmware_emu.bench.kernel.faults import FaultSchedule, faults_from_scenario
+from firmware_emu.bench.ends.hil_gps import UbxReplay, gps_source_kind
+from firmware_emu.bench.kernel.line import LineReceiver
+from firmware_emu.bench.kernel.lockstep import Lockstep, step_cycles_for
+from firmware_emu.bench.kernel.pacer import Pacer
+from firmware_emu.bench.kernel.params import bench_params_from_table
+from firmware_emu.bench.kernel.audit import PacketAudit
+from firmware_emu.bench.ends.peers import PeerSlot
+from firmware_emu.bench.ends.peers.ground_station import stated_references
+from firmware_emu.bench.ends.peers.registry import make_peer
+from firmware_emu.bench.ends.plant_driver import InProcessPlant, PtyPlant
+from firmware_emu.bench.kernel.scenario import Scenario
+from firmware_emu.bench.kernel.seeds import device_seed
+from firmware_emu.bench.outputs.summary import ErrorStats, interrupt_table, link_counts, summary_params_from_table
+from firmware_emu.bench.kernel.taps import Tap
+from firmware_emu.bench.kernel.truth_feed import TruthFeed
 
 __all__ = ["Bench", "Wires", "BoardContext", "PLANT_MODES"]
 
@@ -137,10 +137,10 @@ class Bench:
             if gps_source_kind(gps) == "file":
                 self.gps_replay = UbxReplay(gps, self.mcu.sched, self.wires.gps, fcy)
             else:
-                from .hil_gps import SerialGps
+                from firmware_emu.bench.ends.hil_gps import SerialGps
                 self.gps_port = SerialGps(gps, self.wires.gps, self.wires.gps_tx, fcy)
         if make_board is None:
-            from .board_assembly import build_board as make_board
+            from firmware_emu.bench.ends.board_assembly import build_board as make_board
         ctx = BoardContext(self.mcu, scenario, self.feed.truth_at, self.wires,
                            lambda name: device_seed(scenario.seed, name), gps is None)
         self.board = make_board(ctx)

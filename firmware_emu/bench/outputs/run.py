@@ -36,15 +36,15 @@ from groundstation.flightlog.partial_file import finish_partial, partial_path
 from plant.config import ScenarioError
 from plant.divergence import PlantDiverged
 
-from .build import build_bench, discard_bench
-from .hil_gps import gps_source_kind
-from .output_paths import check_output_paths, make_directory, remove_directories
-from .pacer import Pacer, WallClock
-from .peers.registry import make_peer, resolve_peer_name
-from .plant_driver import PlantLinkError
-from .truth_record import TruthRecord
-from .scenario import load_scenario
-from .stop_signals import stop_on_signals
+from firmware_emu.bench.kernel.build import build_bench, discard_bench
+from firmware_emu.bench.ends.hil_gps import gps_source_kind
+from firmware_emu.bench.outputs.output_paths import check_output_paths, make_directory, remove_directories
+from firmware_emu.bench.kernel.pacer import Pacer, WallClock
+from firmware_emu.bench.ends.peers.registry import make_peer, resolve_peer_name
+from firmware_emu.bench.ends.plant_driver import PlantLinkError
+from firmware_emu.bench.outputs.truth_record import TruthRecord
+from firmware_emu.bench.kernel.scenario import load_scenario
+from firmware_emu.bench.outputs.stop_signals import stop_on_signals
 
 __all__ = ["run_scenario", "write_summary", "format_summary", "configuration_errors", "write_outputs",
            "as_diverged",
@@ -238,7 +238,7 @@ def write_outputs(out_dir: str, truth: TruthRecord, *, with_log: bool, plots: bo
             from groundstation.flightlog.plots import plot_log
             plot_files += [os.path.basename(p) for p in plot_log(log_path, plots_dir, data=data)]
     if plots and with_log:
-        from .truth_plot import plot_truth_csv
+        from firmware_emu.bench.outputs.truth_plot import plot_truth_csv
         plot_files.append(os.path.basename(
             plot_truth_csv(truth_path, os.path.join(plots_dir, "truth_vs_reference.png"), title)))
     return {"files": files, "plots": plot_files, "log_damage": damage}

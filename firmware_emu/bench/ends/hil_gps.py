@@ -21,7 +21,7 @@ import struct
 
 from protocol import ubx
 
-from .line import LineReceiver, LineSender
+from firmware_emu.bench.kernel.line import LineReceiver, LineSender
 
 __all__ = ["UbxReplay", "SerialGps", "ubx_epochs", "gps_source_kind"]
 

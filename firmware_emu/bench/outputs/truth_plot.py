@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from groundstation.flightlog.envelope import Envelope  # noqa: E402
 from groundstation.flightlog.plots import save_figure  # noqa: E402
 
-from .truth_record import read_truth_rows  # noqa: E402
+from firmware_emu.bench.outputs.truth_record import read_truth_rows  # noqa: E402
 
 __all__ = ["plot_truth", "plot_truth_csv"]
 
