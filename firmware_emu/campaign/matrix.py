@@ -17,7 +17,6 @@ MatrixError line naming the file, the row and the field (exit 2).
 """
 from __future__ import annotations
 
-import math
 import pathlib
 import tomllib
 from dataclasses import dataclass, field
@@ -25,6 +24,7 @@ from dataclasses import dataclass, field
 from plant.config import ScenarioError
 
 from ..bench.ends.peers.station_watch import signal_problem
+from ..bench.kernel.faults import check_time_s
 
 __all__ = ["FaultRow", "MatrixError", "VERDICTS", "load_matrix", "parse_matrix", "builtin_matrix_paths",
            "check_rows_against_board", "select_targets"]
@@ -64,12 +64,6 @@ def builtin_matrix_paths() -> list[pathlib.Path]:
     return sorted(pathlib.Path(__file__).parent.glob("matrix*.toml"))
 
 
-def _time(label: str, v) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
-        raise MatrixError(f"{label}: expected a time >= 0 s, got {v!r}")
-    return float(v)
-
-
 def _strings(label: str, v, allowed=None) -> tuple[str, ...]:
     if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
         raise MatrixError(f"{label}: expected a list of strings, got {v!r}")
@@ -107,8 +101,8 @@ def parse_matrix(data: dict, source: str) -> list[FaultRow]:
                 raise MatrixError(f"{where}.{key}: missing")
         if not isinstance(r["target"], str):
             raise MatrixError(f"{where}.target: expected the name of a fault target, got {r['target']!r}")
-        at_s = _time(f"{where}.at_s", r["at_s"])
-        until_s = _time(f"{where}.until_s", r["until_s"])
+        at_s = check_time_s(f"{where}.at_s", r["at_s"], MatrixError)
+        until_s = check_time_s(f"{where}.until_s", r["until_s"], MatrixError)
         if until_s <= at_s:
             raise MatrixError(f"{where}.until_s: must be after at_s ({at_s:g}), got {until_s:g}")
         settings = r.get("settings", {})

@@ -22,7 +22,7 @@ from plant.config import ScenarioError
 
 from firmware_emu.bench.kernel.scenario import Scenario
 
-__all__ = ["FaultEvent", "FaultSchedule", "faults_from_scenario"]
+__all__ = ["FaultEvent", "FaultSchedule", "check_time_s", "faults_from_scenario"]
 
 EVENT_KEYS = ("at_s", "until_s", "target")
 
@@ -36,9 +36,11 @@ class FaultEvent:
     settings: dict
 
 
-def _time(label, v):
+def check_time_s(label: str, v, error=ScenarioError) -> float:
+    """A fault window's instant: a finite number of seconds >= 0 (`error` naming `label`).
+    The campaign's matrix rows use it too (with their own error class)."""
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
-        raise ScenarioError(f"{label}: expected a time >= 0 s, got {v!r}")
+        raise error(f"{label}: expected a time >= 0 s, got {v!r}")
     return float(v)
 
 
@@ -57,10 +59,10 @@ def faults_from_scenario(scenario: Scenario) -> list[FaultEvent]:
             raise ScenarioError(f"{label}.at_s: missing")
         if "target" not in e or not isinstance(e["target"], str):
             raise ScenarioError(f"{label}.target: expected the name of a fault target, got {e.get('target')!r}")
-        at_s = _time(f"{label}.at_s", e["at_s"])
+        at_s = check_time_s(f"{label}.at_s", e["at_s"])
         until_s = e.get("until_s")
         if until_s is not None:
-            until_s = _time(f"{label}.until_s", until_s)
+            until_s = check_time_s(f"{label}.until_s", until_s)
             if until_s <= at_s:
                 raise ScenarioError(f"{label}.until_s: must be after at_s ({at_s:g}), got {until_s:g}")
         settings = {k: v for k, v in e.items() if k not in EVENT_KEYS}
